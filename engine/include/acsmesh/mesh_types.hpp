@@ -1,0 +1,23 @@
+#pragma once
+// The halfedge mesh types of the engine, on OpenMesh with double precision.
+// PolyMesh holds prepared polygonal input (polygons kept); TriMesh is what remeshing edits.
+// Include this only where halfedge connectivity is needed: OpenMesh headers are heavy.
+
+#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+
+namespace acsmesh {
+
+struct MeshTraits : public OpenMesh::DefaultTraits {
+  using Point = OpenMesh::Vec3d;
+  using Normal = OpenMesh::Vec3d;
+  VertexAttributes(OpenMesh::Attributes::Status);
+  FaceAttributes(OpenMesh::Attributes::Status | OpenMesh::Attributes::Normal);
+  EdgeAttributes(OpenMesh::Attributes::Status);
+  HalfedgeAttributes(OpenMesh::Attributes::PrevHalfedge);
+};
+
+using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<MeshTraits>;
+using TriMesh = OpenMesh::TriMesh_ArrayKernelT<MeshTraits>;
+
+}  // namespace acsmesh
