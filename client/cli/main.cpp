@@ -1,9 +1,34 @@
-// acsmesh: command-line front end. Subcommands are added by the stages that exist.
+// acsmesh: command-line front end. It parses arguments and runs engine stages; exit codes:
+// 0 success, 1 bad input (the message names file, place and problem), 2 usage error,
+// 3 internal error.
+#include <cstdio>
+#include <exception>
+#include <new>
+
 #include <CLI/CLI.hpp>
+
+#include "acsmesh/input_error.hpp"
+#include "commands.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"acsmesh: adaptive surface remeshing driven by an anisotropic control space"};
   app.require_subcommand(1);
-  CLI11_PARSE(app, argc, argv);
-  return 0;
+  app.set_version_flag("--version", "acsmesh 0.1.0");
+  int exit_code = 0;
+  acsmesh::cli::register_info_command(app, exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  } catch (const acsmesh::InputError& e) {
+    std::fprintf(stderr, "acsmesh: error: %s\n", e.what());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "acsmesh: error: out of memory\n");
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "acsmesh: internal error: %s\n", e.what());
+    return 3;
+  }
+  return exit_code;
 }

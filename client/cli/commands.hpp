@@ -1,0 +1,13 @@
+#pragma once
+// Registration of the acsmesh subcommands; each lives in its own *_command.cpp and stores its
+// process exit code in exit_code when it runs.
+
+namespace CLI {
+class App;
+}
+
+namespace acsmesh::cli {
+
+void register_info_command(CLI::App& app, int& exit_code);
+
+}  // namespace acsmesh::cli

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# The README's test command: installs what is missing, builds, and runs every test, then runs
+# the unit tests again in an AddressSanitizer + UBSan build. Exits non-zero if any test fails.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+
+bash scripts/setup.sh
+
+echo "== build (RelWithDebInfo) =="
+bash scripts/build.sh "$root/build"
+echo "== tests =="
+ctest --test-dir "$root/build" --output-on-failure -j2 --timeout 600
+
+if [ "${ACSMESH_SKIP_SANITIZERS:-0}" != "1" ]; then
+  echo "== unit tests under AddressSanitizer + UBSan =="
+  ACSMESH_BUILD_TYPE=Debug bash scripts/build.sh "$root/build-asan" -DACSMESH_SANITIZE=ON \
+    -DACSMESH_BUILD_CLIENT=OFF
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir "$root/build-asan" --output-on-failure -j2 -L unit --timeout 900
+fi
