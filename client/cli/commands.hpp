@@ -9,5 +9,6 @@ class App;
 namespace acsmesh::cli {
 
 void register_info_command(CLI::App& app, int& exit_code);
+void register_generate_command(CLI::App& app, int& exit_code);
 
 }  // namespace acsmesh::cli
