@@ -7,17 +7,12 @@
 
 #include <Eigen/Core>
 
+#include "acsmesh/principal_curvatures.hpp"
+
 namespace acsmesh {
 
 struct SurfaceDerivatives {
   Eigen::Vector3d s, su, sv, suu, suv, svv;
-};
-
-// Principal curvatures (signed, with respect to `normal`; |k1| >= |k2|) and their unit
-// directions, which together with the normal form a right-handed orthonormal frame.
-struct PrincipalCurvatures {
-  double k1 = 0.0, k2 = 0.0;
-  Eigen::Vector3d d1, d2, normal;
 };
 
 struct SurfaceParameter {

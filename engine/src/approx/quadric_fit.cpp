@@ -1,0 +1,136 @@
+#include "acsmesh/quadric_fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <Eigen/QR>
+
+namespace acsmesh {
+
+const char* to_string(FitRejection reason) {
+  switch (reason) {
+    case FitRejection::kNone: return "accepted";
+    case FitRejection::kTooFewPoints: return "too_few_points";
+    case FitRejection::kFlatPointSet: return "flat_point_set";
+    case FitRejection::kIllConditioned: return "ill_conditioned";
+    case FitRejection::kTooFarFromFit: return "too_far_from_fit";
+    case FitRejection::kNonFinite: return "non_finite";
+  }
+  return "unknown";
+}
+
+QuadricFit QuadricFit::fit(std::span<const Eigen::Vector3d> points, const Eigen::Vector3d& origin,
+                           const Eigen::Vector3d& reference_normal, double tolerance) {
+  QuadricFit q;
+  if (points.size() < 6) {
+    q.rejection_ = FitRejection::kTooFewPoints;
+    return q;
+  }
+  q.origin_ = origin;
+  // Reference plane by PCA of the points around their centroid.
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : points) centroid += p;
+  centroid /= static_cast<double>(points.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  double radius = 0.0;
+  for (const auto& p : points) {
+    Eigen::Vector3d d = p - centroid;
+    cov += d * d.transpose();
+    radius = std::max(radius, (p - origin).norm());
+  }
+  if (!cov.allFinite() || !std::isfinite(radius)) {
+    q.rejection_ = FitRejection::kNonFinite;
+    return q;
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pca(cov);
+  const Eigen::Vector3d ev = pca.eigenvalues();  // ascending
+  if (!(radius > 0) || ev(1) <= 1e-12 * ev(2)) {
+    q.rejection_ = FitRejection::kFlatPointSet;
+    return q;
+  }
+  q.n_ = pca.eigenvectors().col(0);
+  if (q.n_.dot(reference_normal) < 0) q.n_ = -q.n_;
+  q.e1_ = pca.eigenvectors().col(2);
+  q.e2_ = q.n_.cross(q.e1_).normalized();
+  q.e1_ = q.e2_.cross(q.n_);
+  q.scale_ = radius;
+
+  // Least squares in scaled coordinates: unknowns of similar magnitude, well conditioned.
+  Eigen::MatrixXd a(points.size(), 6);
+  Eigen::VectorXd b(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    Eigen::Vector3d l = q.local(points[i]);
+    a.row(static_cast<Eigen::Index>(i)) << 1.0, l.x(), l.y(), l.x() * l.y(), l.x() * l.x(),
+        l.y() * l.y();
+    b(static_cast<Eigen::Index>(i)) = l.z();
+  }
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(a);
+  qr.setThreshold(1e-10);
+  if (qr.rank() < 6) {
+    q.rejection_ = FitRejection::kIllConditioned;
+    return q;
+  }
+  Eigen::VectorXd c = qr.solve(b);
+  if (!c.allFinite()) {
+    q.rejection_ = FitRejection::kNonFinite;
+    return q;
+  }
+  for (int k = 0; k < 6; ++k) q.c_[static_cast<std::size_t>(k)] = c(k);
+  double max_res = 0.0;
+  for (const auto& p : points) max_res = std::max(max_res, q.vertical_distance(p));
+  q.max_residual_ = max_res;
+  q.rejection_ = max_res <= tolerance ? FitRejection::kNone : FitRejection::kTooFarFromFit;
+  return q;
+}
+
+Eigen::Vector3d QuadricFit::local(const Eigen::Vector3d& p) const {
+  Eigen::Vector3d d = (p - origin_) / scale_;
+  return {d.dot(e1_), d.dot(e2_), d.dot(n_)};
+}
+
+double QuadricFit::height(double x, double y) const {
+  return c_[0] + c_[1] * x + c_[2] * y + c_[3] * x * y + c_[4] * x * x + c_[5] * y * y;
+}
+
+double QuadricFit::vertical_distance(const Eigen::Vector3d& p) const {
+  Eigen::Vector3d l = local(p);
+  return std::abs(l.z() - height(l.x(), l.y())) * scale_;
+}
+
+Eigen::Vector3d QuadricFit::project(const Eigen::Vector3d& p) const {
+  Eigen::Vector3d l = local(p);
+  double z = height(l.x(), l.y());
+  return origin_ + scale_ * (l.x() * e1_ + l.y() * e2_ + z * n_);
+}
+
+PrincipalCurvatures QuadricFit::curvatures_at(const Eigen::Vector3d& p) const {
+  Eigen::Vector3d l = local(p);
+  const double x = l.x(), y = l.y();
+  // Derivatives of the height in model units: first derivatives are scale free, second
+  // derivatives carry 1/scale.
+  const double fx = c_[1] + c_[3] * y + 2 * c_[4] * x;
+  const double fy = c_[2] + c_[3] * x + 2 * c_[5] * y;
+  const double fxx = 2 * c_[4] / scale_, fxy = c_[3] / scale_, fyy = 2 * c_[5] / scale_;
+  const double w = std::sqrt(1 + fx * fx + fy * fy);
+  Eigen::Matrix2d first, second;
+  first << 1 + fx * fx, fx * fy, fx * fy, 1 + fy * fy;
+  second << fxx / w, fxy / w, fxy / w, fyy / w;
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix2d> solver(second, first);
+  const Eigen::Vector2d k = solver.eigenvalues();
+  const Eigen::Matrix2d v = solver.eigenvectors();
+  const int major = std::abs(k(0)) >= std::abs(k(1)) ? 0 : 1;
+  // Tangent vectors of the Monge patch, mapped to model space.
+  const Eigen::Vector3d rx = e1_ + fx * n_, ry = e2_ + fy * n_;
+  PrincipalCurvatures pc;
+  pc.k1 = k(major);
+  pc.k2 = k(1 - major);
+  pc.normal = (n_ - fx * e1_ - fy * e2_).normalized();
+  pc.d1 = (v(0, major) * rx + v(1, major) * ry).normalized();
+  pc.d2 = pc.normal.cross(pc.d1).normalized();
+  return pc;
+}
+
+}  // namespace acsmesh
