@@ -72,6 +72,7 @@ class ObjReader {
 
   PolygonSoup run() {
     do {
+      last_line_ = sc_.line();
       std::string_view key = line_.next();
       if (key.empty()) continue;
       if (key == "v") {
@@ -177,15 +178,19 @@ class ObjReader {
   void finish() {
     const std::size_t nv = soup_.points.size();
     if (max_forward_index_ > 0 && static_cast<std::uint64_t>(max_forward_index_) > nv) {
-      throw InputError(Kind::kIndexOutOfRange, std::string(source_),
-                       "line " + std::to_string(max_forward_line_),
-                       "vertex index " + std::to_string(max_forward_index_) +
-                           " is out of range (the file has " + std::to_string(nv) + " vertices)");
+      fail_at(max_forward_line_, Kind::kIndexOutOfRange,
+              "vertex index " + std::to_string(max_forward_index_) +
+                  " is out of range (the file has " + std::to_string(nv) + " vertices)");
     }
+    // Whole-file problems name the last line (the scanner is already past its line end).
     if (soup_.num_faces() == 0) {
-      if (nv == 0) sc_.fail(Kind::kTruncated, "empty input: no vertices and no faces");
-      sc_.fail(Kind::kDegenerate, "no faces (" + std::to_string(nv) + " vertices read)");
+      if (nv == 0) fail_at(last_line_, Kind::kTruncated, "empty input: no vertices and no faces");
+      fail_at(last_line_, Kind::kDegenerate, "no faces (" + std::to_string(nv) + " vertices read)");
     }
+  }
+
+  [[noreturn]] void fail_at(std::size_t line, Kind kind, const std::string& detail) const {
+    throw InputError(kind, std::string(source_), "line " + std::to_string(line), detail);
   }
 
   static std::string printable(std::string_view tok) {
@@ -214,6 +219,7 @@ class ObjReader {
   std::vector<std::uint32_t> scratch_;
   std::int64_t max_forward_index_ = 0;
   std::size_t max_forward_line_ = 0;
+  std::size_t last_line_ = 1;
 };
 
 }  // namespace

@@ -14,8 +14,7 @@ namespace {
 
 using Kind = InputError::Kind;
 
-// Smallest text a vertex ("0 0 0 ") and a face ("3 0 1 2 ") can take: declared counts that
-// cannot fit in the remaining bytes are rejected before anything is reserved.
+// Smallest text a vertex ("0 0 0 ") and a face ("3 0 1 2 ") can take; caps reservations.
 constexpr std::size_t kMinVertexBytes = 6;
 constexpr std::size_t kMinFaceBytes = 8;
 
@@ -111,17 +110,12 @@ class OffReader {
                                     " faces, more than the limit of " +
                                     std::to_string(limits_.max_faces));
     }
+    // Reserve no more than the remaining bytes could hold: a lying header then fails as
+    // truncated at the first missing vertex instead of allocating for the declared count.
     const std::size_t left = sc_.rest().size() + 1;  // the last token may lack a separator
-    if (num_vertices_ > left / kMinVertexBytes || num_faces_ > left / kMinFaceBytes ||
-        num_vertices_ * kMinVertexBytes + num_faces_ * kMinFaceBytes > left) {
-      sc_.fail(Kind::kTruncated, "header declares " + std::to_string(num_vertices_) +
-                                     " vertices and " + std::to_string(num_faces_) +
-                                     " faces, but only " + std::to_string(left - 1) +
-                                     " bytes follow");
-    }
-    soup_.points.reserve(num_vertices_);
-    soup_.face_start.reserve(num_faces_ + 1);
-    soup_.corners.reserve(std::min<std::size_t>(3 * num_faces_, sc_.rest().size() / 2));
+    soup_.points.reserve(std::min(num_vertices_, left / kMinVertexBytes));
+    soup_.face_start.reserve(std::min(num_faces_, left / kMinFaceBytes) + 1);
+    soup_.corners.reserve(std::min(3 * num_faces_, left / 2));
   }
 
   // Plain OFF is a token stream (a vertex may span lines or share one); with ST/C/N extras the
