@@ -134,6 +134,8 @@ TEST(MeshIo, SniffsCraftedHeaders) {
   EXPECT_EQ(format_from_content("\n\nmtllib x.mtl\n"), MeshFormat::kObj);
   EXPECT_EQ(format_from_content("# just a comment\n"), MeshFormat::kObj);
   EXPECT_EQ(format_from_content("g group\nv 0 0 0\n"), MeshFormat::kObj);
+  EXPECT_EQ(format_from_content("\xEF\xBB\xBFv 0 0 0\n"), MeshFormat::kObj);
+  EXPECT_EQ(format_from_content("\xEF\xBB\xBFOFF\n"), MeshFormat::kOff);
   EXPECT_EQ(format_from_content(""), std::nullopt);
   EXPECT_EQ(format_from_content("hello world\n"), std::nullopt);
   EXPECT_EQ(format_from_content(std::string("\x89PNG\r\n\x1a\n\0\0", 10)), std::nullopt);

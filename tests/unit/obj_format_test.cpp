@@ -206,6 +206,14 @@ TEST(ObjFormat, CrlfReadsLikeLf) {
   expect_obj_error("v 0 0 0\r\nv 1 0 0\r\nv 0 1 x\r\n", Kind::kMalformed, 3);
 }
 
+TEST(ObjFormat, Utf8ByteOrderMarkIsSkipped) {
+  EXPECT_EQ(obj("\xEF\xBB\xBFv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").num_faces(), 1u);
+  EXPECT_EQ(read_mesh_bytes("\xEF\xBB\xBFOFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+                            MeshFormat::kOff, "bom.off")
+                .num_faces(),
+            1u);
+}
+
 TEST(ObjFormat, ConsecutiveRepeatedCornersAreDroppedAndCounted) {
   PolygonSoup soup = obj("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 2 3 4 1\n");
   ASSERT_EQ(soup.num_faces(), 1u);

@@ -14,6 +14,7 @@
 #include "io/obj_format.hpp"
 #include "io/off_format.hpp"
 #include "io/ply_format.hpp"
+#include "io/soup_builder.hpp"
 #include "io/stl_format.hpp"
 
 namespace acsmesh {
@@ -112,7 +113,7 @@ std::optional<MeshFormat> format_from_content(std::string_view bytes) {
   // Binary STL headers are free text and often begin with "solid": the size rule decides first.
   if (is_binary_stl(bytes)) return MeshFormat::kStl;
 
-  Sniffer s{bytes.substr(0, kSniffBytes)};
+  Sniffer s{io::without_utf8_bom(bytes.substr(0, kSniffBytes))};
   bool saw_comment = false;
   std::string_view key = s.first_keyword(saw_comment);
   if (key.empty()) return saw_comment ? std::optional(MeshFormat::kObj) : std::nullopt;

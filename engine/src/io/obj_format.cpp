@@ -225,7 +225,7 @@ class ObjReader {
 }  // namespace
 
 PolygonSoup read_obj(std::string_view bytes, std::string_view source, const ReadLimits& limits) {
-  return ObjReader(bytes, source, limits).run();
+  return ObjReader(without_utf8_bom(bytes), source, limits).run();
 }
 
 std::string write_obj(const PolygonSoup& soup) {

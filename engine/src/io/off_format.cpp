@@ -228,7 +228,7 @@ bool is_off_header_word(std::string_view word) {
 }
 
 PolygonSoup read_off(std::string_view bytes, std::string_view source, const ReadLimits& limits) {
-  return OffReader(bytes, source, limits).run();
+  return OffReader(without_utf8_bom(bytes), source, limits).run();
 }
 
 std::string write_off(const PolygonSoup& soup) {

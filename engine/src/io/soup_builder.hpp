@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "acsmesh/polygon_soup.hpp"
@@ -40,6 +41,12 @@ inline std::size_t vertex_cap(std::size_t limit) {
 // True when `extra` more corners still fit the soup's 32-bit face offsets.
 inline bool corners_fit(const PolygonSoup& soup, std::size_t extra) {
   return soup.corners.size() + extra <= std::numeric_limits<std::uint32_t>::max();
+}
+
+// Text without a leading UTF-8 byte order mark (some Windows tools write one).
+inline std::string_view without_utf8_bom(std::string_view text) {
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  return text;
 }
 
 // Appends the shortest decimal text that parses back to exactly `v` (std::to_chars).
