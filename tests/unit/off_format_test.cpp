@@ -228,8 +228,8 @@ TEST(OffFormat, HugeDeclaredCountsFailFast) {
   expect_off_error("OFF\n2000000000 1 0\n", Kind::kTooLarge, 2);
   expect_off_error("OFF\n3 2000000000 0\n", Kind::kTooLarge, 2);
   expect_off_error("OFF\n99999999999999999999999 1 0\n", Kind::kTooLarge, 2);
-  // Within raised limits: nothing is reserved beyond what the bytes could hold, and reading
-  // stops at the first missing vertex (a gigabyte reservation would be visible under ASan).
+  // Within raised limits: nothing is reserved beyond what the bytes could hold (the declared
+  // count alone would need 48 GB), and reading stops at the first missing vertex.
   ReadLimits big;
   big.max_vertices = std::size_t{3'000'000'000};
   big.max_faces = std::size_t{3'000'000'000};
