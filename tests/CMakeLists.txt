@@ -4,6 +4,8 @@ file(GLOB ACSMESH_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_executable(acsmesh_unit_tests ${ACSMESH_UNIT_TEST_SOURCES})
 target_link_libraries(acsmesh_unit_tests PRIVATE acsmesh_engine GTest::gtest_main GTest::gmock
                                                  nlohmann_json::nlohmann_json)
+# Unit tests may exercise internal headers (engine/src/<area>/*.hpp) such as the format readers.
+target_include_directories(acsmesh_unit_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src)
 target_compile_definitions(acsmesh_unit_tests PRIVATE
   ACSMESH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   ACSMESH_SHARED_MESH_DIR="${CMAKE_SOURCE_DIR}/../shared/data/meshes")
