@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -398,6 +399,41 @@ TEST(PlyFormatErrors, TruncatedAsciiNamesTheRecord) {
       "property float z\nend_header\n0 0 0\n1 0 0\n");
   EXPECT_EQ(e.kind(), Kind::kTruncated);
   EXPECT_NE(e.detail().find("record 2 of 3"), std::string::npos) << e.what();
+}
+
+// Whatever the damage, the reader either returns a soup whose indices are valid or throws
+// InputError; anything else (another exception, a crash under ASan) fails the test.
+void expect_valid_or_input_error(const std::string& bytes) {
+  try {
+    PolygonSoup soup = read_ply(bytes, "fuzz.ply", {});
+    for (std::uint32_t id : soup.corners) ASSERT_LT(id, soup.num_points());
+    for (std::size_t f = 0; f < soup.num_faces(); ++f) ASSERT_GE(soup.degree(f), 3u);
+  } catch (const InputError&) {
+  }
+}
+
+TEST(PlyFormatErrors, EveryTruncationAndRandomDamageIsHandled) {
+  PolygonSoup soup = mixed_soup();
+  for (bool binary : {true, false}) {
+    const std::string good = write_ply(soup, binary);
+    for (std::size_t n = 0; n < good.size(); ++n) {
+      std::string cut = good.substr(0, n);
+      if (binary && n < good.size()) {
+        EXPECT_THROW(read_ply(cut, "cut.ply", {}), InputError) << n;
+      } else {
+        expect_valid_or_input_error(cut);
+      }
+    }
+    std::mt19937 rng(binary ? 7 : 11);
+    for (int round = 0; round < 3000; ++round) {
+      std::string bad = good;
+      const int flips = 1 + static_cast<int>(rng() % 4);
+      for (int k = 0; k < flips; ++k) {
+        bad[rng() % bad.size()] = static_cast<char>(rng() & 0xFF);
+      }
+      expect_valid_or_input_error(bad);
+    }
+  }
 }
 
 }  // namespace

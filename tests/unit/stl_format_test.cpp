@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <random>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -266,6 +267,38 @@ TEST(StlFormatErrors, AsciiFacetCountAboveLimit) {
   limits.max_faces = 2;
   std::string text = "solid t\n" + facet + facet + facet + "endsolid t\n";
   EXPECT_EQ(read_error(text, limits).kind(), Kind::kTooLarge);
+}
+
+void expect_valid_or_input_error(const std::string& bytes) {
+  try {
+    PolygonSoup soup = read_stl(bytes, "fuzz.stl", {});
+    for (std::uint32_t id : soup.corners) ASSERT_LT(id, soup.num_points());
+    ASSERT_TRUE(soup.all_triangles());
+  } catch (const InputError&) {
+  }
+}
+
+TEST(StlFormatErrors, EveryTruncationAndRandomDamageIsHandled) {
+  PolygonSoup soup = float_exact_soup();
+  for (bool binary : {true, false}) {
+    const std::string good = write_stl(soup, binary);
+    for (std::size_t n = 0; n < good.size(); ++n) {
+      if (binary) {
+        EXPECT_THROW(read_stl(good.substr(0, n), "cut.stl", {}), InputError) << n;
+      } else {
+        expect_valid_or_input_error(good.substr(0, n));
+      }
+    }
+    std::mt19937 rng(binary ? 3 : 5);
+    for (int round = 0; round < 3000; ++round) {
+      std::string bad = good;
+      const int flips = 1 + static_cast<int>(rng() % 4);
+      for (int k = 0; k < flips; ++k) {
+        bad[rng() % bad.size()] = static_cast<char>(rng() & 0xFF);
+      }
+      expect_valid_or_input_error(bad);
+    }
+  }
 }
 
 }  // namespace

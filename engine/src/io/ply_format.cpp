@@ -47,6 +47,11 @@ double load_as_double(const char* p, PlyType t) {
   return 0.0;
 }
 
+// Converts without UB: NaN and out-of-range values become -1, which every caller rejects.
+inline std::int64_t float_to_int(double v) {
+  return v >= -9.0e18 && v <= 9.0e18 ? static_cast<std::int64_t>(v) : -1;
+}
+
 // Reads an integer of a runtime integer type (floats are rejected by the header parser).
 template <bool kBig>
 std::int64_t load_as_int(const char* p, PlyType t) {
@@ -64,9 +69,9 @@ std::int64_t load_as_int(const char* p, PlyType t) {
     case PlyType::kUint32:
       return load<std::uint32_t, kBig>(p);
     case PlyType::kFloat32:
-      return static_cast<std::int64_t>(load<float, kBig>(p));
+      return float_to_int(load<float, kBig>(p));
     case PlyType::kFloat64:
-      return static_cast<std::int64_t>(load<double, kBig>(p));
+      return float_to_int(load<double, kBig>(p));
   }
   return 0;
 }
@@ -79,16 +84,24 @@ std::string of(std::uint64_t i, std::uint64_t n) {
   return std::to_string(i) + " of " + std::to_string(n);
 }
 
+// face_start holds 32-bit offsets, so the corner total must stay below 2^32.
+constexpr std::size_t kMaxCorners = std::numeric_limits<std::uint32_t>::max();
+
+// Appends a face with repeated corners; see append_face.
+bool append_face_slow(PolygonSoup& soup, std::uint32_t* ids, std::size_t n);
+
 // Appends a face after dropping consecutive repeated corners (cyclically: "a b c a" has a
 // repeat across the wrap). Returns false when fewer than 3 distinct vertices remain.
-bool append_face(PolygonSoup& soup, std::uint32_t* ids, std::size_t n) {
-  if (n == 3 && ids[0] != ids[1] && ids[1] != ids[2] && ids[0] != ids[2]) {
-    soup.corners.push_back(ids[0]);
-    soup.corners.push_back(ids[1]);
-    soup.corners.push_back(ids[2]);
+inline bool append_face(PolygonSoup& soup, std::uint32_t* ids, std::size_t n) {
+  if (n == 3 && ids[0] != ids[1] && ids[1] != ids[2] && ids[0] != ids[2]) [[likely]] {
+    soup.corners.insert(soup.corners.end(), ids, ids + 3);
     soup.face_start.push_back(static_cast<std::uint32_t>(soup.corners.size()));
     return true;
   }
+  return append_face_slow(soup, ids, n);
+}
+
+bool append_face_slow(PolygonSoup& soup, std::uint32_t* ids, std::size_t n) {
   std::size_t m = 0;
   for (std::size_t k = 0; k < n; ++k) {
     if (m == 0 || ids[k] != ids[m - 1]) ids[m++] = ids[k];
@@ -282,41 +295,54 @@ class BinaryBody {
     }
   }
 
-  // Validates one index read from the file; `at` is its byte offset.
+  // Validates one index read from the file; `at` is its byte offset. The message is built in
+  // a separate cold function so that this check inlines into the face loops.
   template <class I>
   std::uint32_t check_index(I value, std::uint64_t face, std::size_t corner, std::size_t at,
                             std::uint64_t face_count) const {
-    if constexpr (std::is_signed_v<I>) {
-      if (value < 0) {
-        r_.fail_at(at, Kind::kIndexOutOfRange,
-                   "face " + of(face, face_count) + " corner " + std::to_string(corner) +
-                       " has negative vertex index " + std::to_string(value));
-      }
-    }
-    if (static_cast<std::uint64_t>(value) >= num_vertices_) {
-      r_.fail_at(at, Kind::kIndexOutOfRange,
-                 "face " + of(face, face_count) + " corner " + std::to_string(corner) +
-                     " refers to vertex " + std::to_string(value) + " but there are only " +
-                     std::to_string(num_vertices_) + " vertices");
+    if (static_cast<std::int64_t>(value) < 0 || static_cast<std::uint64_t>(value) >= num_vertices_)
+        [[unlikely]] {
+      bad_index(static_cast<std::int64_t>(value), face, corner, at, face_count);
     }
     return static_cast<std::uint32_t>(value);
   }
 
+  [[noreturn, gnu::cold, gnu::noinline]] void bad_index(std::int64_t value, std::uint64_t face,
+                                                        std::size_t corner, std::size_t at,
+                                                        std::uint64_t face_count) const {
+    r_.fail_at(
+        at, Kind::kIndexOutOfRange,
+        "face " + of(face, face_count) + " corner " + std::to_string(corner) +
+            (value < 0 ? " has negative vertex index " + std::to_string(value)
+                       : " refers to vertex " + std::to_string(value) + " but there are only " +
+                             std::to_string(num_vertices_) + " vertices"));
+  }
+
   void check_degree(std::int64_t n, std::uint64_t face, std::uint64_t face_count,
                     std::size_t at) const {
+    if (n < 3 || static_cast<std::uint64_t>(n) > limits_.max_face_degree) [[unlikely]] {
+      bad_degree(n, face, face_count, at);
+    }
+  }
+
+  [[noreturn, gnu::cold, gnu::noinline]] void bad_degree(std::int64_t n, std::uint64_t face,
+                                                         std::uint64_t face_count,
+                                                         std::size_t at) const {
     if (n < 3) {
       r_.fail_at(at, n < 0 ? Kind::kMalformed : Kind::kDegenerate,
                  "face " + of(face, face_count) + " has " + std::to_string(n) +
                      " vertices (a face needs at least 3)");
     }
-    if (static_cast<std::uint64_t>(n) > limits_.max_face_degree) {
-      r_.fail_at(at, Kind::kTooLarge,
-                 "face " + of(face, face_count) + " has " + std::to_string(n) +
-                     " vertices, above the limit of " + std::to_string(limits_.max_face_degree));
-    }
+    r_.fail_at(at, Kind::kTooLarge,
+               "face " + of(face, face_count) + " has " + std::to_string(n) +
+                   " vertices, above the limit of " + std::to_string(limits_.max_face_degree));
   }
 
-  void degenerate(std::uint64_t face, std::uint64_t face_count, std::size_t at) const {
+  [[noreturn]] void too_many_corners(std::size_t at) const {
+    r_.fail_at(at, Kind::kTooLarge, "more face corners than 32-bit offsets can address");
+  }
+
+  [[noreturn]] void degenerate(std::uint64_t face, std::uint64_t face_count, std::size_t at) const {
     r_.fail_at(at, Kind::kDegenerate,
                "face " + of(face, face_count) +
                    " has fewer than 3 distinct vertices after dropping repeated corners");
@@ -345,6 +371,8 @@ class BinaryBody {
       }
       p += bytes;
       if (!append_face(soup, ids.data(), static_cast<std::size_t>(n))) degenerate(f, el.count, at);
+      if (soup.corners.size() >= kMaxCorners) [[unlikely]]
+        too_many_corners(at);
     }
     r_.skip(static_cast<std::size_t>(p - r_.here()), "face data");
   }
@@ -384,6 +412,8 @@ class BinaryBody {
         if (!append_face(soup, ids.data(), static_cast<std::size_t>(n))) {
           degenerate(f, el.count, start);
         }
+        if (soup.corners.size() >= kMaxCorners) [[unlikely]]
+          too_many_corners(start);
       }
     }
   }
@@ -545,6 +575,9 @@ class AsciiBody {
                            "face " + of(f, el.count) +
                                " has fewer than 3 distinct vertices after dropping repeated "
                                "corners");
+        }
+        if (soup.corners.size() >= kMaxCorners) [[unlikely]] {
+          sc_.fail(Kind::kTooLarge, "more face corners than 32-bit offsets can address");
         }
       }
     }

@@ -25,6 +25,8 @@ using Kind = InputError::Kind;
 
 constexpr std::size_t kHeaderBytes = 84;  // 80-byte free text + uint32 facet count
 constexpr std::size_t kFacetBytes = 50;   // normal, 3 corners (12 floats), uint16 attribute
+// face_start holds 32-bit offsets, so the corner total must stay below 2^32.
+constexpr std::uint64_t kMaxCorners = std::numeric_limits<std::uint32_t>::max();
 
 bool iequals(std::string_view a, std::string_view b) {
   if (a.size() != b.size()) return false;
@@ -119,7 +121,7 @@ class AsciiStlParser {
         in_solid = false;
       } else if (iequals(tok, "facet")) {
         if (!in_solid) sc_.fail(Kind::kMalformed, "'facet' outside a solid");
-        if (facets_ >= limits_.max_faces) {
+        if (facets_ >= limits_.max_faces || 3 * (facets_ + 1) > kMaxCorners) {
           sc_.fail(Kind::kTooLarge, "more than " + std::to_string(limits_.max_faces) + " facets");
         }
         std::array<std::uint32_t, 3> t{};
@@ -212,7 +214,7 @@ PolygonSoup read_stl(std::string_view bytes, std::string_view source, const Read
     const bool binary = expected == bytes.size() || !solid ||
                         std::memchr(bytes.data(), '\0', bytes.size()) != nullptr;
     if (binary) {
-      if (n > limits.max_faces) {
+      if (n > limits.max_faces || 3 * std::uint64_t{n} > kMaxCorners) {
         throw InputError(Kind::kTooLarge, std::string(source), "byte 80",
                          "binary STL header declares " + std::to_string(n) +
                              " facets, above the limit of " + std::to_string(limits.max_faces));
