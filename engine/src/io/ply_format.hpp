@@ -1,5 +1,6 @@
 #pragma once
-// PLY (ASCII and binary little/big endian). Internal to the engine; see mesh_io.hpp.
+// PLY (Stanford polygon file format) reader and writer: ASCII and binary of both byte orders,
+// any element order, unknown elements and properties skipped, polygons kept.
 
 #include <string>
 #include <string_view>
@@ -9,9 +10,9 @@
 
 namespace acsmesh::io {
 
-// Parses PLY bytes into a soup (polygons kept); throws InputError on bad input.
+// Parses PLY bytes into a soup; throws InputError naming the line (ASCII) or byte offset.
 PolygonSoup read_ply(std::string_view bytes, std::string_view source, const ReadLimits& limits);
-// Writes a soup as binary little-endian or ASCII PLY.
+// Serialises a soup as binary little-endian (double xyz) or ASCII PLY that reads back exactly.
 std::string write_ply(const PolygonSoup& soup, bool binary);
 
 }  // namespace acsmesh::io

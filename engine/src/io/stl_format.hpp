@@ -1,5 +1,6 @@
 #pragma once
-// STL (ASCII and binary). Internal to the engine; see mesh_io.hpp.
+// STL reader and writer, binary and ASCII. STL stores independent triangles, so the reader
+// welds bit-identical positions into shared vertices and the writer fan-triangulates polygons.
 
 #include <string>
 #include <string_view>
@@ -9,9 +10,9 @@
 
 namespace acsmesh::io {
 
-// Parses STL bytes into a triangle soup; throws InputError on bad input.
+// Parses binary or ASCII STL bytes into a welded soup; throws InputError on bad data.
 PolygonSoup read_stl(std::string_view bytes, std::string_view source, const ReadLimits& limits);
-// Writes a soup as binary or ASCII STL.
+// Serialises a soup as binary (float32) or ASCII STL; polygons are fan-triangulated.
 std::string write_stl(const PolygonSoup& soup, bool binary);
 
 }  // namespace acsmesh::io
