@@ -145,7 +145,8 @@ std::string encode_draco_with_method(const PolygonSoup& soup, const WriteOptions
   draco::GeometryAttribute pos_desc;
   pos_desc.Init(draco::GeometryAttribute::POSITION, nullptr, 3, draco::DT_FLOAT32, false,
                 sizeof(float) * 3, 0);
-  const int pos_id = mesh.AddAttribute(pos_desc, /*identity_mapping=*/!any_added, num_vertices);
+  // Explicit point -> value mapping: point ids follow first use in the faces, values soup order.
+  const int pos_id = mesh.AddAttribute(pos_desc, /*identity_mapping=*/false, num_vertices);
   draco::PointAttribute* pos = mesh.attribute(pos_id);
   for (std::size_t i = 0; i < soup.points.size(); ++i) {
     if (vertex_of[i] == kNone) continue;
@@ -163,11 +164,11 @@ std::string encode_draco_with_method(const PolygonSoup& soup, const WriteOptions
     }
     pos->SetAttributeValue(draco::AttributeValueIndex(vertex_of[i]), xyz.data());
   }
+  for (std::size_t p = 0; p < point_vertex.size(); ++p) {
+    pos->SetPointMapEntry(draco::PointIndex(static_cast<std::uint32_t>(p)),
+                          draco::AttributeValueIndex(point_vertex[p]));
+  }
   if (any_added) {
-    for (std::size_t p = 0; p < point_vertex.size(); ++p) {
-      pos->SetPointMapEntry(draco::PointIndex(static_cast<std::uint32_t>(p)),
-                            draco::AttributeValueIndex(point_vertex[p]));
-    }
     draco::GeometryAttribute flag_desc;
     flag_desc.Init(draco::GeometryAttribute::GENERIC, nullptr, 1, draco::DT_UINT8, false, 1, 0);
     const int flag_id = mesh.AddAttribute(flag_desc, /*identity_mapping=*/false, 2);
@@ -309,7 +310,7 @@ PolygonSoup decode_draco(std::string_view bytes, std::string_view source,
          "Draco data of " + std::to_string(bytes.size()) + " bytes, above the limit of " +
              std::to_string(limits.max_bytes));
   }
-  const io::DracoHeaderInfo header = io::inspect_draco_header(bytes, source, limits);
+  io::inspect_draco_header(bytes, source, limits);
   const std::unique_ptr<draco::Mesh> mesh = run_libdraco(bytes, source);
 
   const draco::PointAttribute* pos = mesh->GetNamedAttribute(draco::GeometryAttribute::POSITION);
@@ -340,9 +341,12 @@ PolygonSoup decode_draco(std::string_view bytes, std::string_view source,
     }
   }
 
-  // Weld points into vertices by their position value. Sequential bitstreams store one
-  // position per point, so there points split by another attribute are welded again by exact
-  // (bit-identical) coordinates.
+  // Weld points into vertices by their position value. When positions are stored one per
+  // point (sequential bitstreams, and edgebreaker at speed >= 6, which builds one connectivity
+  // for all attributes) and another attribute exists, that attribute's seams have split points
+  // into copies with separate position values; those are welded again by exact (bit-identical)
+  // coordinates. Coincident distinct vertices then merge too (preprocessing would anyway).
+  const bool weld_exact = mesh->num_attributes() > 1 && pos->size() >= num_points;
   constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   const std::size_t num_values = pos->size();
   std::vector<std::uint32_t> vertex_of_value(num_values, kNone);
@@ -365,7 +369,6 @@ PolygonSoup decode_draco(std::string_view bytes, std::string_view source,
     for (int c = 0; c < 3; ++c) vertex_of_value[value_of(face[c], f)] = 0;
   }
   std::unordered_map<std::string, std::uint32_t> by_coordinates;
-  const bool weld_exact = header.method == io::DracoMethod::kSequential;
   for (std::size_t v = 0; v < num_values; ++v) {
     if (vertex_of_value[v] == kNone) continue;
     const std::uint8_t* address =
