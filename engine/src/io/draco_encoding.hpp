@@ -10,7 +10,7 @@
 
 namespace acsmesh::io {
 
-// Edgebreaker: measured smaller than sequential on every tests/data mesh (docs/draco.md).
+// Edgebreaker: 2-5.5x smaller than sequential on every tests/data mesh (docs/draco.md).
 inline constexpr DracoMethod kDefaultDracoMethod = DracoMethod::kEdgebreaker;
 
 // encode_draco() with the given connectivity method.
