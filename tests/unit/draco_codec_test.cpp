@@ -43,8 +43,8 @@ void write_bytes(const fs::path& path, const std::string& bytes) {
 }
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("acsmesh_draco_" + name + "_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("acsmesh_draco_" + name + "_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   return dir;
 }
@@ -54,12 +54,8 @@ fs::path temp_dir(const std::string& name) {
 PolygonSoup unit_cube() {
   PolygonSoup s;
   for (int i = 0; i < 8; ++i) s.points.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
-  const std::array<std::array<std::uint32_t, 4>, 6> quads{{{0, 2, 3, 1},
-                                                           {4, 5, 7, 6},
-                                                           {0, 1, 5, 4},
-                                                           {2, 6, 7, 3},
-                                                           {0, 4, 6, 2},
-                                                           {1, 3, 7, 5}}};
+  const std::array<std::array<std::uint32_t, 4>, 6> quads{
+      {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}}};
   for (const auto& q : quads) s.add_face(q);
   return s;
 }
@@ -102,7 +98,8 @@ PolygonSoup triangle_grid() {
   const int n = 33;
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < n; ++i) {
-      s.points.emplace_back(0.1 * i, 0.1 * j + 0.013 * i, 0.05 * std::sin(0.7 * i) * std::cos(0.3 * j));
+      s.points.emplace_back(0.1 * i, 0.1 * j + 0.013 * i,
+                            0.05 * std::sin(0.7 * i) * std::cos(0.3 * j));
     }
   }
   for (std::uint32_t j = 0; j + 1 < n; ++j) {
@@ -329,6 +326,8 @@ TEST(DracoCodec, RejectsInvalidWriteOptionsAndBadSoups) {
   PolygonSoup bad = unit_cube();
   bad.corners[3] = 99;
   EXPECT_THROW(encode_draco(bad, WriteOptions{}), InputError);
+  // Nothing to encode: either the encoder refuses or the decoder does, never a crash.
+  EXPECT_THROW(decode_draco(encode_draco(PolygonSoup{}, WriteOptions{}), "empty"), InputError);
   PolygonSoup nan = unit_cube();
   nan.points[2].y() = NAN;
   EXPECT_THROW(encode_draco(nan, WriteOptions{}), InputError);
@@ -346,7 +345,9 @@ TEST(DracoCodec, WritesSchemaMarkerAndDracoPolygonConvention) {
 
 // --- interop with Debian's draco tools ----------------------------------------------------------
 
-bool have_tool(const char* path) { return fs::exists(path); }
+bool have_tool(const char* path) {
+  return fs::exists(path);
+}
 
 std::string cube_obj() {
   return "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
@@ -367,8 +368,8 @@ TEST(DracoCodec, DecodesDracoEncoderOutputWithAndWithoutPolygons) {
                         Case{"-preserve_polygons -cl 0", 6, 4, 0}}) {
     const fs::path out = dir / "cube.drc";
     fs::remove(out);
-    const std::string cmd = "/usr/bin/draco_encoder -i '" + (dir / "cube.obj").string() +
-                            "' -o '" + out.string() + "' -qp 0 " + c.flags + " > /dev/null 2>&1";
+    const std::string cmd = "/usr/bin/draco_encoder -i '" + (dir / "cube.obj").string() + "' -o '" +
+                            out.string() + "' -qp 0 " + c.flags + " > /dev/null 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
     const std::string bytes = read_bytes(out);
     ASSERT_GT(bytes.size(), 11u);
@@ -434,8 +435,8 @@ std::string varint(std::uint64_t v) {
 
 std::string header(int major, int minor, int method, std::uint16_t flags = 0) {
   std::string h = "DRACO";
-  h += {static_cast<char>(major), static_cast<char>(minor), 1, static_cast<char>(method),
-        static_cast<char>(flags & 0xff), static_cast<char>(flags >> 8)};
+  h += {static_cast<char>(major),  static_cast<char>(minor),        1,
+        static_cast<char>(method), static_cast<char>(flags & 0xff), static_cast<char>(flags >> 8)};
   return h;
 }
 
@@ -448,7 +449,8 @@ TEST(DracoCodec, RejectsEmptyMagicOnlyAndJunk) {
     std::string junk(static_cast<std::size_t>(len), '\0');
     for (char& c : junk) c = static_cast<char>(rng());
     EXPECT_THROW(decode_draco(junk, "junk"), InputError);
-    junk.replace(0, std::min<std::size_t>(5, junk.size()), std::string("DRACO").substr(0, junk.size()));
+    junk.replace(0, std::min<std::size_t>(5, junk.size()),
+                 std::string("DRACO").substr(0, junk.size()));
     EXPECT_THROW(decode_draco(junk, "junk"), InputError);
   }
 }
@@ -505,7 +507,8 @@ TEST(DracoCodec, RejectsHugeDeclaredCountsBeforeDecoding) {
                             varint(400) + varint(300) + std::string(16, '\0');
   EXPECT_EQ(kind_of(split, tight), InputError::Kind::kTooLarge);
   // Sequential: faces, points.
-  const std::string seq = header(2, 2, 0) + varint(1) + varint(2'000'000'000) + std::string(16, '\1');
+  const std::string seq =
+      header(2, 2, 0) + varint(1) + varint(2'000'000'000) + std::string(16, '\1');
   EXPECT_EQ(kind_of(seq), InputError::Kind::kTooLarge);
   // Limits apply to real files too.
   ReadLimits small;
@@ -569,8 +572,7 @@ TEST(DracoCodec, StoredBadFilesAreRejected) {
 }
 
 TEST(DracoCodec, BoolPositionIsRejectedByTypeNotConverted) {
-  const fs::path file =
-      fs::path(ACSMESH_TEST_DATA_DIR) / "bad" / "draco" / "bool_position_seq.drc";
+  const fs::path file = fs::path(ACSMESH_TEST_DATA_DIR) / "bad" / "draco" / "bool_position_seq.drc";
   try {
     decode_draco(read_bytes(file), "bool_position_seq.drc");
     ADD_FAILURE() << "DT_BOOL position accepted";
@@ -580,7 +582,8 @@ TEST(DracoCodec, BoolPositionIsRejectedByTypeNotConverted) {
   }
   // The same mesh with the data type patched to UINT8 decodes: the rejection is about the type.
   std::string bytes = read_bytes(file);
-  const std::string descriptor("\x00\x0b\x03\x00\x00", 5);  // POSITION, DT_BOOL, 3, !normalized, id 0
+  const std::string descriptor("\x00\x0b\x03\x00\x00",
+                               5);  // POSITION, DT_BOOL, 3, !normalized, id 0
   const std::size_t at = bytes.find(descriptor);
   ASSERT_NE(at, std::string::npos);
   bytes[at + 1] = 2;  // DT_UINT8
@@ -602,7 +605,8 @@ std::string encode_flagged(const std::vector<std::array<float, 3>>& points,
   draco::PointAttribute* pos =
       mesh.attribute(mesh.AddAttribute(pos_desc, false, static_cast<std::uint32_t>(points.size())));
   for (std::size_t i = 0; i < points.size(); ++i) {
-    pos->SetAttributeValue(draco::AttributeValueIndex(static_cast<std::uint32_t>(i)), points[i].data());
+    pos->SetAttributeValue(draco::AttributeValueIndex(static_cast<std::uint32_t>(i)),
+                           points[i].data());
   }
   draco::GeometryAttribute flag_desc;
   flag_desc.Init(draco::GeometryAttribute::GENERIC, nullptr, 1, draco::DT_UINT8, false, 1, 0);
@@ -635,8 +639,8 @@ std::string encode_flagged(const std::vector<std::array<float, 3>>& points,
 TEST(DracoCodec, ConsistentForeignFlagsMerge) {
   // A quad 0 1 2 3 split along 1-3 (not a fan from corner 0), the chord flagged on both sides.
   const std::vector<std::array<float, 3>> pts{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
-  const PolygonSoup d = decode_draco(
-      encode_flagged(pts, {{0, 1, 3}, {1, 2, 3}}, {{{1, 0, 0}}, {{0, 1, 0}}}), "quad");
+  const PolygonSoup d =
+      decode_draco(encode_flagged(pts, {{0, 1, 3}, {1, 2, 3}}, {{{1, 0, 0}}, {{0, 1, 0}}}), "quad");
   ASSERT_EQ(d.num_faces(), 1u);
   ASSERT_EQ(d.degree(0), 4u);
   // Corner order of the original loop (up to rotation): 0 1 2 3 by position.
@@ -649,8 +653,8 @@ TEST(DracoCodec, ConsistentForeignFlagsMerge) {
 TEST(DracoCodec, InconsistentFlagsFallBackToTriangles) {
   // Center vertex 4 inside the square 0 1 2 3: four triangles with every spoke flagged would
   // merge into a "polygon" with an inner vertex, which is no simple loop.
-  const std::vector<std::array<float, 3>> pts{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
-                                              {0.5f, 0.5f, 0}};
+  const std::vector<std::array<float, 3>> pts{
+      {0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5f, 0.5f, 0}};
   const std::vector<std::array<std::uint32_t, 3>> fan{{4, 0, 1}, {4, 1, 2}, {4, 2, 3}, {4, 3, 0}};
   const std::vector<std::array<std::uint8_t, 3>> spokes{
       {{0, 1, 1}}, {{0, 1, 1}}, {{0, 1, 1}}, {{0, 1, 1}}};
@@ -663,8 +667,10 @@ TEST(DracoCodec, InconsistentFlagsFallBackToTriangles) {
   EXPECT_EQ(d.num_faces(), 1u);
   EXPECT_TRUE(d.all_triangles());
   // A flagged edge shared by three triangles (non-manifold): no merge across it.
-  const std::vector<std::array<float, 3>> fin{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
-  d = decode_draco(encode_flagged(fin, {{0, 1, 2}, {1, 0, 3}, {1, 0, 4}}, {{{0, 0, 1}}, {{0, 0, 1}}, {{0, 0, 0}}}),
+  const std::vector<std::array<float, 3>> fin{
+      {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
+  d = decode_draco(encode_flagged(fin, {{0, 1, 2}, {1, 0, 3}, {1, 0, 4}},
+                                  {{{0, 0, 1}}, {{0, 0, 1}}, {{0, 0, 0}}}),
                    "fin");
   expect_valid_soup(d);
   EXPECT_EQ(d.num_faces(), 3u);

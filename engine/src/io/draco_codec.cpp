@@ -1,5 +1,6 @@
 #include "acsmesh/draco_codec.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -46,9 +47,8 @@ struct Triangulation {
 // (they could not be rebuilt as simple loops) and lose their degenerate fan triangles.
 Triangulation triangulate_fans(const PolygonSoup& soup, bool flag_added) {
   Triangulation out;
-  out.tris.reserve(soup.corners.size() >= 2 * soup.num_faces()
-                       ? soup.corners.size() - 2 * soup.num_faces()
-                       : 0);
+  out.tris.reserve(
+      soup.corners.size() >= 2 * soup.num_faces() ? soup.corners.size() - 2 * soup.num_faces() : 0);
   std::vector<std::uint32_t> ring;
   for (std::size_t f = 0; f < soup.num_faces(); ++f) {
     ring.clear();
@@ -81,9 +81,9 @@ Triangulation triangulate_fans(const PolygonSoup& soup, bool flag_added) {
 
 void check_write_options(const WriteOptions& options) {
   if (options.draco_position_bits < 0 || options.draco_position_bits > 30) {
-    throw InputError(Kind::kInvalidParameter, "encode_draco", "draco_position_bits",
-                     "must be 0 (lossless) or 1..30, got " +
-                         std::to_string(options.draco_position_bits));
+    throw InputError(
+        Kind::kInvalidParameter, "encode_draco", "draco_position_bits",
+        "must be 0 (lossless) or 1..30, got " + std::to_string(options.draco_position_bits));
   }
   if (options.draco_speed < 0 || options.draco_speed > 10) {
     throw InputError(Kind::kInvalidParameter, "encode_draco", "draco_speed",
@@ -243,15 +243,24 @@ double load_component(const std::uint8_t* address, int component) {
 
 double read_component(draco::DataType dt, const std::uint8_t* address, int component) {
   switch (dt) {
-    case draco::DT_FLOAT32: return load_component<float>(address, component);
-    case draco::DT_FLOAT64: return load_component<double>(address, component);
-    case draco::DT_INT8: return load_component<std::int8_t>(address, component);
-    case draco::DT_UINT8: return load_component<std::uint8_t>(address, component);
-    case draco::DT_INT16: return load_component<std::int16_t>(address, component);
-    case draco::DT_UINT16: return load_component<std::uint16_t>(address, component);
-    case draco::DT_INT32: return load_component<std::int32_t>(address, component);
-    case draco::DT_UINT32: return load_component<std::uint32_t>(address, component);
-    default: return std::numeric_limits<double>::quiet_NaN();  // unreachable after whitelist
+    case draco::DT_FLOAT32:
+      return load_component<float>(address, component);
+    case draco::DT_FLOAT64:
+      return load_component<double>(address, component);
+    case draco::DT_INT8:
+      return load_component<std::int8_t>(address, component);
+    case draco::DT_UINT8:
+      return load_component<std::uint8_t>(address, component);
+    case draco::DT_INT16:
+      return load_component<std::int16_t>(address, component);
+    case draco::DT_UINT16:
+      return load_component<std::uint16_t>(address, component);
+    case draco::DT_INT32:
+      return load_component<std::int32_t>(address, component);
+    case draco::DT_UINT32:
+      return load_component<std::uint32_t>(address, component);
+    default:
+      return std::numeric_limits<double>::quiet_NaN();  // unreachable after whitelist
   }
 }
 
@@ -333,8 +342,7 @@ PolygonSoup decode_draco(std::string_view bytes, std::string_view source,
   const draco::PointAttribute* added = nullptr;
   if (const int id = mesh->GetAttributeIdByMetadataEntry("name", kAddedEdgesName); id >= 0) {
     added = mesh->attribute(id);
-    if (added != nullptr && added->data_type() == draco::DT_UINT8 &&
-        added->num_components() == 1) {
+    if (added != nullptr && added->data_type() == draco::DT_UINT8 && added->num_components() == 1) {
       check_attribute_storage(*added, num_points, 1, source, "added_edges");
     } else {
       added = nullptr;  // not the convention: keep the triangles
@@ -391,9 +399,9 @@ PolygonSoup decode_draco(std::string_view bytes, std::string_view source,
     soup.points.push_back(p);
   }
   if (soup.points.size() > limits.max_vertices) {
-    fail(Kind::kTooLarge, source, "", "decoded " + std::to_string(soup.points.size()) +
-                                          " vertices, above the limit of " +
-                                          std::to_string(limits.max_vertices));
+    fail(Kind::kTooLarge, source, "",
+         "decoded " + std::to_string(soup.points.size()) + " vertices, above the limit of " +
+             std::to_string(limits.max_vertices));
   }
 
   // Triangles over welded vertices; ones that collapse (quantization, exact welding) are dropped.

@@ -47,7 +47,8 @@ class Reader {
       const std::uint8_t b = u8(what);
       value |= static_cast<std::uint64_t>(b & 0x7f) << (7 * i);
       if ((b & 0x80) == 0) {
-        if (value > 0xffffffffull) fail(Kind::kMalformed, start, std::string(what) + " exceeds 32 bits");
+        if (value > 0xffffffffull)
+          fail(Kind::kMalformed, start, std::string(what) + " exceeds 32 bits");
         return static_cast<std::uint32_t>(value);
       }
     }
@@ -172,7 +173,8 @@ DracoHeaderInfo inspect_draco_header(std::string_view bytes, std::string_view so
                      : "unknown Draco geometry type " + std::to_string(type));
   }
   const std::uint8_t method = r.u8("encoding method");
-  if (method > 1) r.fail(Kind::kUnknownFormat, 8, "unknown Draco mesh encoding method " + std::to_string(method));
+  if (method > 1)
+    r.fail(Kind::kUnknownFormat, 8, "unknown Draco mesh encoding method " + std::to_string(method));
   const std::uint16_t flags =
       static_cast<std::uint16_t>(r.u8("flags") | (static_cast<std::uint16_t>(r.u8("flags")) << 8));
 
@@ -186,7 +188,8 @@ DracoHeaderInfo inspect_draco_header(std::string_view bytes, std::string_view so
     const std::size_t trav_at = r.offset();
     const std::uint8_t traversal = r.u8("edgebreaker traversal type");
     if (traversal > kMaxTraversalType) {
-      r.fail(Kind::kUnknownFormat, trav_at, "unknown edgebreaker traversal type " + std::to_string(traversal));
+      r.fail(Kind::kUnknownFormat, trav_at,
+             "unknown edgebreaker traversal type " + std::to_string(traversal));
     }
     const std::size_t v_at = r.offset();
     const std::uint32_t vertices = r.varint("vertex count");
@@ -198,18 +201,21 @@ DracoHeaderInfo inspect_draco_header(std::string_view bytes, std::string_view so
     const std::size_t sp_at = r.offset();
     const std::uint32_t splits = r.varint("split symbol count");
     if (symbols > faces) {
-      r.fail(Kind::kMalformed, s_at,
-             std::to_string(symbols) + " edgebreaker symbols for " + std::to_string(faces) + " faces");
+      r.fail(
+          Kind::kMalformed, s_at,
+          std::to_string(symbols) + " edgebreaker symbols for " + std::to_string(faces) + " faces");
     }
     if (splits > symbols) {
       r.fail(Kind::kMalformed, sp_at,
-             std::to_string(splits) + " split symbols but only " + std::to_string(symbols) + " symbols");
+             std::to_string(splits) + " split symbols but only " + std::to_string(symbols) +
+                 " symbols");
     }
     check_count(r, f_at, faces, limits.max_faces, "faces");
     // libdraco sizes its vertex arrays by vertices + split symbols; sum in 64 bits.
     info.declared_vertices = std::uint64_t{vertices} + splits;
     info.declared_faces = faces;
-    check_count(r, v_at, info.declared_vertices, limits.max_vertices, "vertices (with split symbols)");
+    check_count(r, v_at, info.declared_vertices, limits.max_vertices,
+                "vertices (with split symbols)");
   } else {
     const std::size_t f_at = r.offset();
     const std::uint32_t faces = r.varint("face count");
