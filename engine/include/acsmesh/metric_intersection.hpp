@@ -1,0 +1,14 @@
+#pragma once
+// Metric intersection M1 ∩ M2: the largest metric (in the sense of its unit ball) whose unit
+// ball lies inside both unit balls, i.e. it asks in every direction for a size no larger than
+// either input. Simultaneous reduction in its symmetric form (DESIGN §4).
+
+#include "acsmesh/metric.hpp"
+
+namespace acsmesh {
+
+// M1 ∩ M2 = M1^(1/2)·Q·max(1,Λ)·Qᵀ·M1^(1/2) with M1^(-1/2)·M2·M1^(-1/2) = Q·Λ·Qᵀ, evaluated
+// through factors so that nothing squares a condition number (docs/metric.md).
+Metric intersect(const Metric& m1, const Metric& m2);
+
+}  // namespace acsmesh

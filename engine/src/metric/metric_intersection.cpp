@@ -1,0 +1,47 @@
+#include "acsmesh/metric_intersection.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+
+#include <algorithm>
+#include <cmath>
+
+namespace acsmesh {
+
+Metric intersect(const Metric& m1, const Metric& m2) {
+  if (m1 == m2) return m1;  // exact idempotence, and a cheap common case
+
+  const MetricFrame f1 = m1.frame();
+  const MetricFrame f2 = m2.frame();
+
+  // Work in the frame of M1 with sizes scaled around 1, so that 1/h and products of sizes stay
+  // far from overflow even for absurd units; intersection is homogeneous, so unscale at the end.
+  const double hi = std::max(f1.sizes(2), f2.sizes(2));
+  const double lo = std::min(f1.sizes(0), f2.sizes(0));
+  const double s = 1.0 / std::sqrt(hi * lo);
+  const Eigen::Vector3d h1 = s * f1.sizes;
+  const Eigen::Vector3d h2 = s * f2.sizes;
+
+  // In the frame of M1: M1^(-1/2) = diag(h1), and M1^(-1/2)·M2^(1/2) = diag(h1)·C·diag(1/h2)·R2ᵀ
+  // with C = R1ᵀ·R2 orthogonal. Its SVD A = U·Σ·Vᵀ gives M1^(-1/2)·M2·M1^(-1/2) = U·Σ²·Uᵀ
+  // without forming the product (which would square the condition number). A is an orthogonal
+  // matrix scaled by diagonals on both sides, for which Jacobi SVD is accurate.
+  const Eigen::Matrix3d c = f1.directions.transpose() * f2.directions;
+  const Eigen::Matrix3d a = h1.asDiagonal() * c * h2.cwiseInverse().asDiagonal();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd_a(a, Eigen::ComputeFullU);
+  const Eigen::Vector3d& sigma = svd_a.singularValues();
+
+  // (M1 ∩ M2)⁻¹ = diag(h1)·U·min(1, Σ⁻²)·Uᵀ·diag(h1) = K·Kᵀ, so its length form is (K·Kᵀ)^(1/2)
+  // = W·S·Wᵀ from the SVD K = W·S·Zᵀ; again no squaring.
+  Eigen::Vector3d shrink;
+  for (int i = 0; i < 3; ++i) shrink(i) = sigma(i) > 1.0 ? 1.0 / sigma(i) : 1.0;
+  const Eigen::Matrix3d k = h1.asDiagonal() * svd_a.matrixU() * shrink.asDiagonal();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd_k(k, Eigen::ComputeFullU);
+  const Eigen::Matrix3d& w = svd_k.matrixU();
+  const Eigen::Matrix3d t_local = w * svd_k.singularValues().asDiagonal() * w.transpose();
+
+  const Eigen::Matrix3d t = f1.directions * t_local * f1.directions.transpose() / s;
+  return Metric::from_length_form(t);
+}
+
+}  // namespace acsmesh
