@@ -13,6 +13,10 @@ namespace acsmesh {
 double gradation(const Eigen::Vector3d& xa, const Metric& a, const Eigen::Vector3d& xb,
                  const Metric& b);
 
+// ln of gradation(): the size slope itself; does not overflow for steep size jumps.
+double log_gradation(const Eigen::Vector3d& xa, const Metric& a, const Eigen::Vector3d& xb,
+                     const Metric& b);
+
 // a grown over the vector e with ratio beta: T_a·(1 + ℓ_a(e)·ln β) — the sizes reachable from a
 // at distance e when the size slope is at most ln β (Alauzet's metric-space h-correction).
 Metric grown_metric(const Metric& a, const Eigen::Vector3d& e, double beta);

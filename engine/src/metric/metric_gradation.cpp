@@ -28,13 +28,18 @@ double max_log_size_ratio(const Metric& a, const Metric& b) {
 
 }  // namespace
 
-double gradation(const Eigen::Vector3d& xa, const Metric& a, const Eigen::Vector3d& xb,
-                 const Metric& b) {
+double log_gradation(const Eigen::Vector3d& xa, const Metric& a, const Eigen::Vector3d& xb,
+                     const Metric& b) {
   const double r = max_log_size_ratio(a, b);
-  if (r == 0.0) return 1.0;
+  if (r == 0.0) return 0.0;
   const double l = edge_length_linear(a, b, xb - xa);
   if (!(l > 0.0)) return std::numeric_limits<double>::infinity();
-  return std::exp(r / l);
+  return r / l;
+}
+
+double gradation(const Eigen::Vector3d& xa, const Metric& a, const Eigen::Vector3d& xb,
+                 const Metric& b) {
+  return std::exp(log_gradation(xa, a, xb, b));
 }
 
 Metric grown_metric(const Metric& a, const Eigen::Vector3d& e, double beta) {

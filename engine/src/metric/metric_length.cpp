@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 
 #include <cmath>
+#include <utility>
 
 namespace acsmesh {
 
@@ -12,6 +13,7 @@ namespace {
 // its series in u = (x − y)/(x + y): mean = m·(1 − u²/3 − 4u⁴/45 − ...), m = (x + y)/2.
 double log_mean(double x, double y) {
   if (!(x > 0.0) || !(y > 0.0)) return 0.0;  // limit of the mean when one end is 0
+  if (x < y) std::swap(x, y);                 // exactly symmetric in its arguments
   const double m = 0.5 * (x + y);
   const double u = (x - y) / (x + y);
   const double u2 = u * u;
