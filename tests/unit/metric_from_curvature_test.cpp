@@ -72,7 +72,7 @@ TEST(MetricFromCurvature, SizesObeyTheBoundsAndAnisotropyCap) {
     const double hmin = std::min(h(0), h(1));
     EXPECT_GE(hmin, p.h_min);
     EXPECT_LE(std::max(h(0), h(1)), p.h_max);
-    EXPECT_DOUBLE_EQ(h(2), p.gamma_a * hmin);  // eq. (3)
+    EXPECT_DOUBLE_EQ(h(2), p.gamma_a * hmin);                         // eq. (3)
     EXPECT_LE(h.maxCoeff() / h.minCoeff(), p.gamma_a * (1 + 1e-12));  // eq. (4)
     // The more curved direction never gets the larger size.
     if (k1 > k2) {

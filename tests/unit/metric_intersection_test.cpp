@@ -3,8 +3,8 @@
 #include "acsmesh/metric_length.hpp"
 #include "metric_test_support.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 
 namespace acsmesh {
 namespace {
@@ -75,8 +75,8 @@ TEST(MetricIntersection, TakesTheSmallerSizeAlongCommonPrincipalDirections) {
     // Shuffle so that the smaller size is sometimes in a and sometimes in b per axis.
     std::swap(hb(0), hb(i % 3));
     const Metric c = intersect(Metric::from_sizes(ha, r), Metric::from_sizes(hb, r));
-    const double tol = tol_for(std::max(ha.maxCoeff(), hb.maxCoeff()) /
-                               std::min(ha.minCoeff(), hb.minCoeff()));
+    const double tol =
+        tol_for(std::max(ha.maxCoeff(), hb.maxCoeff()) / std::min(ha.minCoeff(), hb.minCoeff()));
     for (int d = 0; d < 3; ++d) {
       const double expected = std::min(ha(d), hb(d));
       EXPECT_LE(rel_diff(directional_size(c, r.col(d)), expected), tol)

@@ -55,8 +55,7 @@ TEST(MetricLength, IsTheLengthOfTheVectorMappedToMetricSpace) {
     const double expected = h.cwiseInverse().cwiseProduct(r.transpose() * v).norm();
     EXPECT_LE(rel_diff(metric_length(m, v), expected), testing::tol_for(h(2) / h(0)));
     // A principal direction gets exactly its size.
-    EXPECT_LE(rel_diff(directional_size(m, r.col(i % 3)), h(i % 3)),
-              testing::tol_for(h(2) / h(0)));
+    EXPECT_LE(rel_diff(directional_size(m, r.col(i % 3)), h(i % 3)), testing::tol_for(h(2) / h(0)));
     EXPECT_LE(rel_diff(directional_size(m, 7.0 * r.col(i % 3)), h(i % 3)),
               testing::tol_for(h(2) / h(0)));
   }
@@ -136,8 +135,8 @@ TEST(MetricLength, AccurateRulesBeatTheMidpointForStronglyVaryingMetrics) {
     const double e_lin = rel_diff(edge_length_linear(c.a, c.b, c.e), ref_lin);
     const double e_mid_lin = rel_diff(edge_length_midpoint(c.a, c.b, c.e), ref_lin);
     const double e_geo = rel_diff(edge_length_geometric(c.a, c.b, c.e), ref_geo);
-    const double e_mid_geo = rel_diff(
-        metric_length(interpolate_log_euclidean(c.a, c.b, 0.5), c.e), ref_geo);
+    const double e_mid_geo =
+        rel_diff(metric_length(interpolate_log_euclidean(c.a, c.b, 0.5), c.e), ref_geo);
     sum_lin += e_lin;
     sum_mid_lin += e_mid_lin;
     sum_geo += e_geo;
@@ -150,10 +149,11 @@ TEST(MetricLength, AccurateRulesBeatTheMidpointForStronglyVaryingMetrics) {
       geo_better += e_geo <= e_mid_geo;
     }
   }
-  std::printf("mean rel. error: linear %.4f vs midpoint %.4f; geometric %.4f vs midpoint %.4f;"
-              " better in %d and %d of %d strongly varying\n",
-              sum_lin / kEdges, sum_mid_lin / kEdges, sum_geo / kEdges, sum_mid_geo / kEdges,
-              lin_better, geo_better, strong);
+  std::printf(
+      "mean rel. error: linear %.4f vs midpoint %.4f; geometric %.4f vs midpoint %.4f;"
+      " better in %d and %d of %d strongly varying\n",
+      sum_lin / kEdges, sum_mid_lin / kEdges, sum_geo / kEdges, sum_mid_geo / kEdges, lin_better,
+      geo_better, strong);
   EXPECT_LT(sum_lin, 0.5 * sum_mid_lin);
   EXPECT_LT(sum_geo, 0.5 * sum_mid_geo);
   EXPECT_GE(strong, kEdges / 4);

@@ -35,9 +35,9 @@ TEST(Metric, SizesAndDirectionsRoundTripThroughTheLengthForm) {
     EXPECT_LE((f.directions.transpose() * f.directions - Eigen::Matrix3d::Identity()).norm(),
               1e-13);
     // The frame rebuilds the same T to 1e-12 in norm.
-    EXPECT_LE(rel_norm_diff(Metric::from_sizes(f.sizes, f.directions).length_form(),
-                            m.length_form()),
-              1e-12)
+    EXPECT_LE(
+        rel_norm_diff(Metric::from_sizes(f.sizes, f.directions).length_form(), m.length_form()),
+        1e-12)
         << "case " << i;
     // Along each requested direction the size is the requested one.
     for (int d = 0; d < 3; ++d) {

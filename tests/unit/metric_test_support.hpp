@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -18,9 +19,7 @@ class MetricSampler {
 
   double uniform(double lo, double hi) { return std::uniform_real_distribution<>(lo, hi)(rng_); }
   // Log-uniform in [lo, hi].
-  double log_uniform(double lo, double hi) {
-    return std::exp(uniform(std::log(lo), std::log(hi)));
-  }
+  double log_uniform(double lo, double hi) { return std::exp(uniform(std::log(lo), std::log(hi))); }
   Eigen::Vector3d unit_vector() {
     std::normal_distribution<> n;
     Eigen::Vector3d v(n(rng_), n(rng_), n(rng_));
@@ -44,15 +43,20 @@ class MetricSampler {
   // degeneracies (two equal sizes), sizes at the ends of the range.
   Metric any_metric() {
     switch (std::uniform_int_distribution<>(0, 5)(rng_)) {
-      case 0: return Metric::isotropic(log_uniform(1e-4, 1e4));
-      case 1: return metric(10.0);
-      case 2: return metric(1e4);
-      case 3: return Metric::from_sizes(1e-4, 1.0, 1e4, rotation());
+      case 0:
+        return Metric::isotropic(log_uniform(1e-4, 1e4));
+      case 1:
+        return metric(10.0);
+      case 2:
+        return metric(1e4);
+      case 3:
+        return Metric::from_sizes(1e-4, 1.0, 1e4, rotation());
       case 4: {
         const double h = log_uniform(1e-4, 1e-2);
         return Metric::from_sizes(h, h, h * 1e6, rotation());
       }
-      default: return metric(1e8);
+      default:
+        return metric(1e8);
     }
   }
 

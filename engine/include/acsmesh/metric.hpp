@@ -12,9 +12,13 @@
 namespace acsmesh {
 
 // Eigenvalue of M for a requested length h (Omega_h spirit: the two forms meet here).
-inline double metric_eigenvalue_from_length(double h) { return 1.0 / (h * h); }
+inline double metric_eigenvalue_from_length(double h) {
+  return 1.0 / (h * h);
+}
 // Requested length for an eigenvalue λ of M.
-inline double metric_length_from_eigenvalue(double lambda) { return 1.0 / std::sqrt(lambda); }
+inline double metric_length_from_eigenvalue(double lambda) {
+  return 1.0 / std::sqrt(lambda);
+}
 
 // Principal sizes (ascending) and their unit directions (columns, right-handed) of a metric.
 struct MetricFrame {

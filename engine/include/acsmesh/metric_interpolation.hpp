@@ -14,8 +14,7 @@ Metric interpolate_linear(std::span<const Metric> metrics, std::span<const doubl
 
 // exp(Σ wᵢ·log Mᵢ), evaluated as exp(Σ wᵢ·log Tᵢ) since log M = −2·log T. Same weight rules.
 // Sizes blend geometrically; determinants blend log-linearly; no "swelling".
-Metric interpolate_log_euclidean(std::span<const Metric> metrics,
-                                 std::span<const double> weights);
+Metric interpolate_log_euclidean(std::span<const Metric> metrics, std::span<const double> weights);
 
 // (1 − t)·Ta + t·Tb for t in [0, 1].
 Metric interpolate_linear(const Metric& a, const Metric& b, double t);

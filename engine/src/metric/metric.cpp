@@ -10,7 +10,9 @@ namespace acsmesh {
 
 namespace {
 
-Eigen::Matrix3d symmetrized(const Eigen::Matrix3d& a) { return 0.5 * (a + a.transpose()); }
+Eigen::Matrix3d symmetrized(const Eigen::Matrix3d& a) {
+  return 0.5 * (a + a.transpose());
+}
 
 }  // namespace
 
@@ -26,8 +28,7 @@ std::string spd_problem(const Eigen::Matrix3d& a, double symmetry_tol) {
     return s.str();
   }
   // Scale first so that tiny or huge metrics are judged by their shape only.
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(symmetrized(a) / scale,
-                                                    Eigen::EigenvaluesOnly);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(symmetrized(a) / scale, Eigen::EigenvaluesOnly);
   if (es.info() != Eigen::Success) return "eigen solver did not converge";
   if (!(es.eigenvalues()(0) > 0.0)) {
     std::ostringstream s;
@@ -38,7 +39,9 @@ std::string spd_problem(const Eigen::Matrix3d& a, double symmetry_tol) {
   return {};
 }
 
-Metric Metric::from_length_form(const Eigen::Matrix3d& t) { return Metric(symmetrized(t)); }
+Metric Metric::from_length_form(const Eigen::Matrix3d& t) {
+  return Metric(symmetrized(t));
+}
 
 Metric Metric::from_tensor(const Eigen::Matrix3d& m) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(symmetrized(m));

@@ -46,8 +46,7 @@ Metric interpolate_linear(std::span<const Metric> metrics, std::span<const doubl
   return Metric::from_length_form(t);
 }
 
-Metric interpolate_log_euclidean(std::span<const Metric> metrics,
-                                 std::span<const double> weights) {
+Metric interpolate_log_euclidean(std::span<const Metric> metrics, std::span<const double> weights) {
   check_weights(metrics, weights);
   Eigen::Matrix3d l = Eigen::Matrix3d::Zero();
   for (std::size_t i = 0; i < metrics.size(); ++i) l += weights[i] * log_of_length_form(metrics[i]);

@@ -13,7 +13,7 @@ namespace {
 // its series in u = (x − y)/(x + y): mean = m·(1 − u²/3 − 4u⁴/45 − ...), m = (x + y)/2.
 double log_mean(double x, double y) {
   if (!(x > 0.0) || !(y > 0.0)) return 0.0;  // limit of the mean when one end is 0
-  if (x < y) std::swap(x, y);                 // exactly symmetric in its arguments
+  if (x < y) std::swap(x, y);                // exactly symmetric in its arguments
   const double m = 0.5 * (x + y);
   const double u = (x - y) / (x + y);
   const double u2 = u * u;
@@ -43,7 +43,9 @@ double linear_size_edge_length(double la, double lb) {
   return 1.0 / log_mean(1.0 / la, 1.0 / lb);
 }
 
-double geometric_size_edge_length(double la, double lb) { return log_mean(la, lb); }
+double geometric_size_edge_length(double la, double lb) {
+  return log_mean(la, lb);
+}
 
 double edge_length_linear(const Metric& a, const Metric& b, const Eigen::Vector3d& e) {
   return linear_size_edge_length(metric_length(a, e), metric_length(b, e));

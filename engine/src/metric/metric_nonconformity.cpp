@@ -14,8 +14,8 @@ double delta(const Metric& a, const Metric& b, double p) {
   if (a == b) return 0.0;
   const MetricFrame fa = a.frame();
   const MetricFrame fb = b.frame();
-  const double s = 1.0 / std::sqrt(std::max(fa.sizes(2), fb.sizes(2)) *
-                                   std::min(fa.sizes(0), fb.sizes(0)));
+  const double s =
+      1.0 / std::sqrt(std::max(fa.sizes(2), fb.sizes(2)) * std::min(fa.sizes(0), fb.sizes(0)));
   const Eigen::Vector3d pa = (s * fa.sizes).array().pow(p);
   const Eigen::Vector3d pb = (s * fb.sizes).array().pow(p);
   const Eigen::Matrix3d& ra = fa.directions;
@@ -30,8 +30,12 @@ double delta(const Metric& a, const Metric& b, double p) {
 
 }  // namespace
 
-double nonconformity_tensor(const Metric& a, const Metric& b) { return delta(a, b, -2.0); }
+double nonconformity_tensor(const Metric& a, const Metric& b) {
+  return delta(a, b, -2.0);
+}
 
-double nonconformity_length_form(const Metric& a, const Metric& b) { return delta(a, b, 1.0); }
+double nonconformity_length_form(const Metric& a, const Metric& b) {
+  return delta(a, b, 1.0);
+}
 
 }  // namespace acsmesh
