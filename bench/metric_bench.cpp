@@ -1,0 +1,141 @@
+// Throughput of the metric kernels the control space calls per node and per edge.
+#include "acsmesh/metric.hpp"
+#include "acsmesh/metric_gradation.hpp"
+#include "acsmesh/metric_interpolation.hpp"
+#include "acsmesh/metric_intersection.hpp"
+#include "acsmesh/metric_length.hpp"
+#include "acsmesh/metric_nonconformity.hpp"
+
+#include <benchmark/benchmark.h>
+#include <Eigen/Geometry>
+
+#include <array>
+#include <random>
+#include <vector>
+
+namespace {
+
+using acsmesh::Metric;
+
+// A fixed pool of random anisotropic metrics (ratio up to 1e4) so the branch predictor and
+// the eigen solvers see varied inputs.
+struct Pool {
+  std::vector<Metric> metrics;
+  std::vector<Eigen::Vector3d> vectors;
+  explicit Pool(std::size_t n) {
+    std::mt19937_64 rng(42);
+    std::normal_distribution<> g;
+    std::uniform_real_distribution<> lh(std::log(1e-3), std::log(10.0));
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Quaterniond q(g(rng), g(rng), g(rng), g(rng));
+      const Eigen::Vector3d h(std::exp(lh(rng)), std::exp(lh(rng)), std::exp(lh(rng)));
+      metrics.push_back(Metric::from_sizes(h, q.normalized().toRotationMatrix()));
+      vectors.emplace_back(g(rng), g(rng), g(rng));
+    }
+  }
+};
+
+const Pool& pool() {
+  static const Pool p(1024);
+  return p;
+}
+
+void BM_Intersect(benchmark::State& state) {
+  const Pool& p = pool();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(acsmesh::intersect(p.metrics[i & 1023], p.metrics[(i + 7) & 1023]));
+    ++i;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_Intersect);
+
+void BM_MetricLength(benchmark::State& state) {
+  const Pool& p = pool();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(acsmesh::metric_length(p.metrics[i & 1023], p.vectors[i & 1023]));
+    ++i;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_MetricLength);
+
+void BM_EdgeLengthMidpoint(benchmark::State& state) {
+  const Pool& p = pool();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(acsmesh::edge_length_midpoint(
+        p.metrics[i & 1023], p.metrics[(i + 3) & 1023], p.vectors[i & 1023]));
+    ++i;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_EdgeLengthMidpoint);
+
+void BM_EdgeLengthGeometric(benchmark::State& state) {
+  const Pool& p = pool();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(acsmesh::edge_length_geometric(
+        p.metrics[i & 1023], p.metrics[(i + 3) & 1023], p.vectors[i & 1023]));
+    ++i;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_EdgeLengthGeometric);
+
+// Trilinear octree blend: 8 corner metrics.
+void BM_InterpolateLinear8(benchmark::State& state) {
+  const Pool& p = pool();
+  const std::array<double, 8> w{0.1, 0.2, 0.05, 0.15, 0.1, 0.1, 0.2, 0.1};
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::span<const Metric> corners(&p.metrics[(i * 8) & 1023], 8);
+    benchmark::DoNotOptimize(acsmesh::interpolate_linear(corners, w));
+    ++i;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_InterpolateLinear8);
+
+void BM_InterpolateLogEuclidean8(benchmark::State& state) {
+  const Pool& p = pool();
+  const std::array<double, 8> w{0.1, 0.2, 0.05, 0.15, 0.1, 0.1, 0.2, 0.1};
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::span<const Metric> corners(&p.metrics[(i * 8) & 1023], 8);
+    benchmark::DoNotOptimize(acsmesh::interpolate_log_euclidean(corners, w));
+    ++i;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_InterpolateLogEuclidean8);
+
+void BM_NonconformityLengthForm(benchmark::State& state) {
+  const Pool& p = pool();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        acsmesh::nonconformity_length_form(p.metrics[i & 1023], p.metrics[(i + 5) & 1023]));
+    ++i;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_NonconformityLengthForm);
+
+void BM_BoundByGradation(benchmark::State& state) {
+  const Pool& p = pool();
+  std::size_t i = 0;
+  const Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(acsmesh::bound_by_gradation(
+        origin, p.metrics[i & 1023], 0.01 * p.vectors[i & 1023], p.metrics[(i + 9) & 1023], 2.0));
+    ++i;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_BoundByGradation);
+
+}  // namespace
