@@ -1,0 +1,113 @@
+// Sharp edges (paper §7): an interior edge is a candidate when n0·n1 < cos(sharp_angle). Chain
+// filtering then favours continuous feature lines, after Jurczyk's setBoundarySharpEdges:
+//  1. a candidate whose two end vertices touch no other feature edge is dropped (noise);
+//  2. a dangling chain end (a vertex with exactly one feature edge) is extended through the
+//     most collinear non-feature edge (cos of the turn > 0.866, i.e. < 30°) provided that edge
+//     is still fairly creased: n0·n1 < cos_t + (1 − cos_t)/2, half way in cosine from the
+//     threshold to flat (0.75 ≈ 41° for 60°). Extension repeats from the new end vertex until
+//     no edge qualifies or the chain meets another feature edge.
+
+#include <cmath>
+#include <deque>
+#include <numbers>
+
+#include "prep/prep_internal.hpp"
+
+namespace acsmesh::prep {
+namespace {
+
+constexpr double kContinueCos = 0.866;
+
+Eigen::Vector3d pt(const PolyMesh& mesh, OpenMesh::VertexHandle v) {
+  const OpenMesh::Vec3d& p = mesh.point(v);
+  return {p[0], p[1], p[2]};
+}
+
+}  // namespace
+
+void detect_sharp_edges(const PolyMesh& mesh, const std::vector<Eigen::Vector3d>& normals,
+                        const PrepOptions& options, std::vector<std::uint8_t>& edge_flags,
+                        PrepReport& report) {
+  if (!options.detect_sharp_edges) return;
+  const double cos_t = std::cos(options.sharp_angle_degrees * std::numbers::pi / 180.0);
+  const double relaxed = cos_t + 0.5 * (1.0 - cos_t);
+  const std::size_t ne = mesh.n_edges();
+
+  // n0·n1 of an interior edge; 2 (never sharp) on the boundary.
+  const auto normal_dot = [&](std::size_t e) {
+    const OpenMesh::FaceHandle f0 = mesh.face_handle(OpenMesh::HalfedgeHandle(2 * int(e)));
+    const OpenMesh::FaceHandle f1 = mesh.face_handle(OpenMesh::HalfedgeHandle(2 * int(e) + 1));
+    if (!f0.is_valid() || !f1.is_valid()) return 2.0;
+    return normals[f0.idx()].dot(normals[f1.idx()]);
+  };
+  const auto ends = [&](std::size_t e) {
+    const OpenMesh::HalfedgeHandle h(2 * int(e));
+    return std::pair{mesh.from_vertex_handle(h).idx(), mesh.to_vertex_handle(h).idx()};
+  };
+
+  std::vector<std::uint32_t> feature_count(mesh.n_vertices(), 0);
+  std::vector<std::uint32_t> candidates;
+  for (std::size_t e = 0; e < ne; ++e) {
+    const bool boundary = (edge_flags[e] & kEdgeBoundary) != 0;
+    if (!boundary && normal_dot(e) < cos_t) candidates.push_back(static_cast<std::uint32_t>(e));
+    if (boundary || (!candidates.empty() && candidates.back() == e)) {
+      const auto [a, b] = ends(e);
+      ++feature_count[a];
+      ++feature_count[b];
+    }
+  }
+  report.sharp_candidates = candidates.size();
+
+  // Rule 1; the decisions do not interact (an isolated edge's ends have no other feature edge).
+  for (std::uint32_t e : candidates) {
+    const auto [a, b] = ends(e);
+    if (feature_count[a] == 1 && feature_count[b] == 1) {
+      feature_count[a] = feature_count[b] = 0;
+      ++report.sharp_isolated_dropped;
+    } else {
+      edge_flags[e] |= kEdgeSharp;
+    }
+  }
+
+  // Rule 2, from every dangling end in vertex order.
+  std::deque<int> open_ends;
+  for (std::size_t v = 0; v < feature_count.size(); ++v) {
+    if (feature_count[v] == 1) open_ends.push_back(static_cast<int>(v));
+  }
+  const auto is_feature = [&](OpenMesh::EdgeHandle e) {
+    return (edge_flags[e.idx()] & (kEdgeBoundary | kEdgeSharp)) != 0;
+  };
+  while (!open_ends.empty()) {
+    const OpenMesh::VertexHandle v(open_ends.front());
+    open_ends.pop_front();
+    if (feature_count[v.idx()] != 1) continue;
+    Eigen::Vector3d dir = Eigen::Vector3d::Zero();
+    for (OpenMesh::HalfedgeHandle h : mesh.voh_range(v)) {
+      if (is_feature(mesh.edge_handle(h))) dir = pt(mesh, v) - pt(mesh, mesh.to_vertex_handle(h));
+    }
+    if (dir.squaredNorm() == 0.0) continue;
+    dir.normalize();
+    double best_cos = kContinueCos;
+    OpenMesh::HalfedgeHandle best;
+    for (OpenMesh::HalfedgeHandle h : mesh.voh_range(v)) {
+      if (is_feature(mesh.edge_handle(h))) continue;
+      Eigen::Vector3d d = pt(mesh, mesh.to_vertex_handle(h)) - pt(mesh, v);
+      if (d.squaredNorm() == 0.0) continue;
+      const double c = dir.dot(d.normalized());
+      if (c > best_cos) {
+        best_cos = c;
+        best = h;
+      }
+    }
+    if (!best.is_valid()) continue;
+    const OpenMesh::EdgeHandle be = mesh.edge_handle(best);
+    if (!(normal_dot(be.idx()) < relaxed)) continue;
+    edge_flags[be.idx()] |= kEdgeSharp;
+    ++report.sharp_completed;
+    ++feature_count[v.idx()];
+    const int w = mesh.to_vertex_handle(best).idx();
+    if (++feature_count[w] == 1) open_ends.push_back(w);
+  }
+}
+
+}  // namespace acsmesh::prep
