@@ -39,11 +39,11 @@ inline PolygonSoup load_off_for_test(const std::string& path) {
     in >> k;
     face.resize(k);
     for (auto& v : face) in >> v;
+    EXPECT_FALSE(in.fail()) << path << ": face " << f;
     std::string rest;
     std::getline(in, rest);  // colours, if any
     soup.add_face(face);
   }
-  EXPECT_FALSE(in.fail()) << path;
   return soup;
 }
 

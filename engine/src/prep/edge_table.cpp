@@ -11,9 +11,14 @@ EdgeTable build_edge_table(FlatMesh& mesh) {
   const std::size_t nc = mesh.corners.size();
   const std::size_t nv = mesh.points.size();
   mesh.corner_face.resize(nc);
+  mesh.next_corner.resize(nc);
   for (std::uint32_t f = 0; f < mesh.num_faces(); ++f) {
-    std::fill(mesh.corner_face.begin() + mesh.face_start[f],
-              mesh.corner_face.begin() + mesh.face_start[f + 1], f);
+    const std::uint32_t b = mesh.face_start[f], e = mesh.face_start[f + 1];
+    for (std::uint32_t c = b; c < e; ++c) {
+      mesh.corner_face[c] = f;
+      mesh.next_corner[c] = c + 1;
+    }
+    mesh.next_corner[e - 1] = b;
   }
 
   // Bucket the halfedges by min(end vertices).
@@ -28,13 +33,12 @@ EdgeTable build_edge_table(FlatMesh& mesh) {
   std::vector<std::uint32_t> fill(bucket_start.begin(), bucket_start.end() - 1);
   std::vector<std::uint32_t> order(nc);
   for (std::uint32_t c = 0; c < nc; ++c) {
-    const std::uint32_t a = mesh.corners[c], b = mesh.corners[mesh.next(c)];
-    order[fill[std::min(a, b)]++] = c;
+    order[fill[std::min(mesh.corners[c], mesh.corners[mesh.next(c)])]++] = c;
   }
 
   EdgeTable table;
   table.corner_edge.resize(nc);
-  table.edge_corners.resize(nc);
+
   table.edge_start.reserve(nc / 2 + 2);
   const auto by_other = [&](std::uint32_t x, std::uint32_t y) {
     return other[x] != other[y] ? other[x] < other[y] : x < y;
@@ -56,10 +60,11 @@ EdgeTable build_edge_table(FlatMesh& mesh) {
       if (i != b && other[*i] != other[*(i - 1)]) table.edge_start.push_back(out);
       if (i == b && out != 0) table.edge_start.push_back(out);
       table.corner_edge[*i] = static_cast<std::uint32_t>(table.edge_start.size() - 1);
-      table.edge_corners[out++] = *i;
+      ++out;
     }
   }
   if (out > 0) table.edge_start.push_back(out);
+  table.edge_corners = std::move(order);  // the sorted buckets are the edges' corner lists
   return table;
 }
 

@@ -41,12 +41,6 @@ void build_halfedge_mesh(const FlatMesh& flat, const EdgeTable& table,
   std::vector<std::uint32_t> extra_point;
   for (std::uint32_t c0 = 0; c0 < nc; ++c0) {
     if (vid[c0] != kNone) continue;
-    std::uint32_t s = c0;
-    for (;;) {
-      const std::uint32_t m = mate[flat.prev(s)];
-      if (m == kNone || m == c0) break;
-      s = m;
-    }
     const std::uint32_t p = flat.corners[c0];
     std::uint32_t id = p;
     if (taken[p]) {
@@ -54,9 +48,14 @@ void build_halfedge_mesh(const FlatMesh& flat, const EdgeTable& table,
       extra_point.push_back(p);
     }
     taken[p] = 1;
-    for (std::uint32_t x = s; x != kNone && vid[x] == kNone;) {
+    // Forward from c0; only a fan that is not closed also needs the walk backwards.
+    std::uint32_t x = c0;
+    do {
       vid[x] = id;
       x = mate[x] == kNone ? kNone : flat.next(mate[x]);
+    } while (x != kNone && x != c0);
+    if (x == kNone) {
+      for (std::uint32_t y = mate[flat.prev(c0)]; y != kNone; y = mate[flat.prev(y)]) vid[y] = id;
     }
   }
   out.report.non_manifold_vertices_split = extra_point.size();

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 
+#include <Eigen/Geometry>
+
 #include "prep/prep_internal.hpp"
 
 namespace acsmesh::prep {
@@ -21,7 +23,9 @@ double signed_volume6(const FlatMesh& mesh, const std::vector<std::uint32_t>& or
     const Eigen::Vector3d p0 = mesh.points[mesh.corners[b]] - o;
     double face_vol = 0.0;
     for (std::uint32_t c = b + 1; c + 1 < e; ++c) {
-      face_vol += p0.dot((mesh.points[mesh.corners[c]] - o).cross(mesh.points[mesh.corners[c + 1]] - o));
+      const Eigen::Vector3d pa = mesh.points[mesh.corners[c]] - o;
+      const Eigen::Vector3d pb = mesh.points[mesh.corners[c + 1]] - o;
+      face_vol += p0.dot(pa.cross(pb));
     }
     vol += flip[f] ? -face_vol : face_vol;
   }

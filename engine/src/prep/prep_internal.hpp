@@ -5,9 +5,11 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "acsmesh/polygon_soup.hpp"
 #include "acsmesh/prepared_mesh.hpp"
@@ -23,12 +25,10 @@ struct FlatMesh {
   std::vector<std::uint32_t> face_start{0};
   std::vector<std::uint32_t> corners;
   std::vector<std::uint32_t> corner_face;  // filled by build_edge_table
+  std::vector<std::uint32_t> next_corner;  // filled by build_edge_table
 
   std::size_t num_faces() const { return face_start.size() - 1; }
-  std::uint32_t next(std::uint32_t c) const {
-    const std::uint32_t f = corner_face[c];
-    return c + 1 == face_start[f + 1] ? face_start[f] : c + 1;
-  }
+  std::uint32_t next(std::uint32_t c) const { return next_corner[c]; }
   std::uint32_t prev(std::uint32_t c) const {
     const std::uint32_t f = corner_face[c];
     return c == face_start[f] ? face_start[f + 1] - 1 : c - 1;
@@ -47,10 +47,10 @@ struct EdgeTable {
 // Bounding-box diagonal of the points the faces use; checks indices and finiteness.
 double referenced_diagonal(const PolygonSoup& soup, const char* source);
 
-// Merges points within tolerance (absolute) and keeps only referenced points; returns for each
+// Merges points within tolerance (absolute; D is the diagonal) and keeps only referenced points; returns for each
 // soup point its representative soup index (kNone if unreferenced).
 std::vector<std::uint32_t> weld_vertices(const PolygonSoup& soup, double tolerance,
-                                         PrepReport& report);
+                                         double diagonal, PrepReport& report);
 
 // Builds the faces over representatives, dropping repeats, degenerate and duplicate faces, and
 // compacts the points to those still used.
@@ -69,8 +69,9 @@ std::vector<std::uint8_t> orient_faces(FlatMesh& mesh, EdgeTable& table, bool or
 void build_halfedge_mesh(const FlatMesh& flat, const EdgeTable& table,
                          const std::vector<std::uint8_t>& orientation_cut, PreparedMesh& out);
 
-// Newell normals of the faces of the mesh into its face normal property (unit or zero).
-std::vector<Eigen::Vector3d> compute_face_normals(PolyMesh& mesh);
+// Newell normals of the (oriented) flat faces into the mesh's face normal property, whose faces
+// are the flat faces in order; returns them too (unit or zero).
+std::vector<Eigen::Vector3d> compute_face_normals(const FlatMesh& flat, PolyMesh& mesh);
 
 // Dihedral sharp edges with chain filtering; sets kEdgeSharp.
 void detect_sharp_edges(const PolyMesh& mesh, const std::vector<Eigen::Vector3d>& normals,
@@ -84,10 +85,11 @@ void mark_corners(const PolyMesh& mesh, const std::vector<std::uint8_t>& edge_fl
 // Newell vector (twice the area times the unit normal) of a polygon given by point indices.
 template <typename Range>
 Eigen::Vector3d newell(const std::vector<Eigen::Vector3d>& points, const Range& ids) {
-  Eigen::Vector3d n = Eigen::Vector3d::Zero();
   const std::size_t k = ids.size();
   // Relative to the first point for accuracy far from the origin.
   const Eigen::Vector3d o = points[ids[0]];
+  if (k == 3) return (points[ids[1]] - o).cross(points[ids[2]] - o);  // the same, cheaper
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < k; ++i) {
     const Eigen::Vector3d a = points[ids[i]] - o;
     const Eigen::Vector3d b = points[ids[(i + 1) % k]] - o;

@@ -44,7 +44,7 @@ PreparedMesh prepare_mesh(PolygonSoup soup, const PrepOptions& options) {
   }
   const double diagonal = prep::referenced_diagonal(soup, kSource);
   const std::vector<std::uint32_t> rep =
-      prep::weld_vertices(soup, options.merge_tolerance * diagonal, report);
+      prep::weld_vertices(soup, options.merge_tolerance * diagonal, diagonal, report);
   prep::FlatMesh flat = prep::cleanup_faces(soup, rep, diagonal, report);
   if (flat.num_faces() == 0) {
     throw InputError(InputError::Kind::kDegenerate, kSource, "",
@@ -58,7 +58,7 @@ PreparedMesh prepare_mesh(PolygonSoup soup, const PrepOptions& options) {
       prep::orient_faces(flat, table, options.orient_outward, report);
   prep::build_halfedge_mesh(flat, table, cuts, out);
   out.diagonal = diagonal;
-  const std::vector<Eigen::Vector3d> normals = prep::compute_face_normals(out.mesh);
+  const std::vector<Eigen::Vector3d> normals = prep::compute_face_normals(flat, out.mesh);
   prep::detect_sharp_edges(out.mesh, normals, options, out.edge_flags, report);
   prep::mark_corners(out.mesh, out.edge_flags, options.corner_angle_degrees, out.vertex_flags);
   report.seconds =

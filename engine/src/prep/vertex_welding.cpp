@@ -2,6 +2,7 @@
 // tolerance (no transitive chains, so the result does not depend on a merge order other than the
 // input order). A hash grid with cells of twice the tolerance means a query touches ≤ 8 cells.
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -25,33 +26,32 @@ std::uint64_t hash_key(const CellKey& k) {
   return h ^ (h >> 29);
 }
 
-// Open addressing map from a cell to the head of its list of representatives.
+// Open addressing map from a cell to the head of its list of representatives. A slot stores
+// only the head point; its key is recomputed from that point, which keeps the table at 4
+// bytes a slot (large fresh allocations cost page faults more than the recomputation).
+template <typename KeyOf>
 class CellTable {
  public:
-  explicit CellTable(std::size_t expected) {
+  CellTable(std::size_t expected, KeyOf key_of) : key_of_(key_of) {
     std::size_t cap = 16;
     while (cap < 2 * expected) cap <<= 1;
-    keys_.resize(cap);
     heads_.assign(cap, kNone);
     mask_ = cap - 1;
   }
   std::uint32_t* find_or_insert(const CellKey& k) {
     std::size_t i = hash_key(k) & mask_;
-    while (heads_[i] != kNone && !(keys_[i] == k)) i = (i + 1) & mask_;
-    keys_[i] = k;
+    while (heads_[i] != kNone && !(key_of_(heads_[i]) == k)) i = (i + 1) & mask_;
     return &heads_[i];
   }
   std::uint32_t find(const CellKey& k) const {
-    std::size_t i = hash_key(k) & mask_;
-    while (heads_[i] != kNone) {
-      if (keys_[i] == k) return heads_[i];
-      i = (i + 1) & mask_;
+    for (std::size_t i = hash_key(k) & mask_; heads_[i] != kNone; i = (i + 1) & mask_) {
+      if (key_of_(heads_[i]) == k) return heads_[i];
     }
     return kNone;
   }
 
  private:
-  std::vector<CellKey> keys_;
+  KeyOf key_of_;
   std::vector<std::uint32_t> heads_;
   std::size_t mask_ = 0;
 };
@@ -99,7 +99,7 @@ double referenced_diagonal(const PolygonSoup& soup, const char* source) {
 }
 
 std::vector<std::uint32_t> weld_vertices(const PolygonSoup& soup, double tolerance,
-                                         PrepReport& report) {
+                                         double diagonal, PrepReport& report) {
   const std::size_t n = soup.points.size();
   std::vector<std::uint32_t> rep(n, kNone);
   std::vector<std::uint8_t> used(n, 0);
@@ -112,22 +112,31 @@ std::vector<std::uint32_t> weld_vertices(const PolygonSoup& soup, double toleran
       max_abs = std::max(max_abs, soup.points[v].cwiseAbs().maxCoeff());
     }
   }
-  // Cells of 2·tol must have integer coordinates well inside int64; smaller tolerances are
-  // below double resolution anyway, so merge exact duplicates only.
-  const double cell = 2.0 * tolerance;
+  // Cells of at least 2·tol, so a query spans ≤ 2 cells per axis, and about the point spacing
+  // of a surface (D/√n), so it usually spans one cell holding about one point. Cell
+  // coordinates must stay well inside int64; tolerances that small are below double
+  // resolution anyway, so merge exact duplicates only.
+  const double cell =
+      std::max(2.0 * tolerance, diagonal / std::sqrt(static_cast<double>(num_used) + 1.0));
   const bool exact = !(tolerance > 0.0) || max_abs / cell > 1e17;
   const double inv_cell = exact ? 0.0 : 1.0 / cell;
   const double tol2 = tolerance * tolerance;
 
-  CellTable table(num_used);
+  const auto key_of = [&](std::uint32_t i) {
+    const Eigen::Vector3d& q = soup.points[i];
+    if (exact) return CellKey{exact_bits(q.x()), exact_bits(q.y()), exact_bits(q.z())};
+    return CellKey{static_cast<std::int64_t>(std::floor(q.x() * inv_cell)),
+                   static_cast<std::int64_t>(std::floor(q.y() * inv_cell)),
+                   static_cast<std::int64_t>(std::floor(q.z() * inv_cell))};
+  };
+  CellTable table(num_used, key_of);
   std::vector<std::uint32_t> next_in_cell(n, kNone);
   for (std::uint32_t i = 0; i < n; ++i) {
     if (!used[i]) continue;
     const Eigen::Vector3d& p = soup.points[i];
     std::uint32_t best = kNone;
     if (exact) {
-      const CellKey k{exact_bits(p.x()), exact_bits(p.y()), exact_bits(p.z())};
-      std::uint32_t* head = table.find_or_insert(k);
+      std::uint32_t* head = table.find_or_insert(key_of(i));
       if (*head != kNone) {
         best = *head;  // exact duplicates: the first one stays the only representative
       } else {
@@ -149,10 +158,7 @@ std::vector<std::uint32_t> weld_vertices(const PolygonSoup& soup, double toleran
         }
       }
       if (best == kNone) {
-        const CellKey own{static_cast<std::int64_t>(std::floor(p.x() * inv_cell)),
-                          static_cast<std::int64_t>(std::floor(p.y() * inv_cell)),
-                          static_cast<std::int64_t>(std::floor(p.z() * inv_cell))};
-        std::uint32_t* head = table.find_or_insert(own);
+        std::uint32_t* head = table.find_or_insert(key_of(i));
         next_in_cell[i] = *head;
         *head = i;
       }

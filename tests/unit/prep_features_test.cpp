@@ -1,0 +1,147 @@
+// Sharp edges, chain filtering and corners of prepare_mesh.
+
+#include <gtest/gtest.h>
+
+#include "acsmesh/mesh_summary.hpp"
+#include "acsmesh/prepared_mesh.hpp"
+#include "prep_test_support.hpp"
+
+namespace acsmesh {
+namespace {
+
+using testing::data_path;
+
+std::size_t count_edges(const PreparedMesh& p, std::uint8_t flag) {
+  std::size_t n = 0;
+  for (std::uint8_t f : p.edge_flags) n += (f & flag) ? 1 : 0;
+  return n;
+}
+
+std::size_t count_corners(const PreparedMesh& p) {
+  std::size_t n = 0;
+  for (auto v : p.mesh.vertices()) n += p.is_corner(v) ? 1 : 0;
+  return n;
+}
+
+PrepOptions with_angle(double degrees) {
+  PrepOptions o;
+  o.sharp_angle_degrees = degrees;
+  return o;
+}
+
+TEST(PrepFeatures, UnitCubeHas12SharpEdgesAnd8Corners) {
+  const PreparedMesh p = prepare_mesh(testing::make_cube());
+  EXPECT_EQ(count_edges(p, kEdgeSharp), 12u);
+  EXPECT_EQ(count_edges(p, kEdgeBoundary), 0u);
+  EXPECT_EQ(count_corners(p), 8u);
+  for (auto v : p.mesh.vertices()) EXPECT_TRUE(p.vertex_flags[v.idx()] & kVertexBoundary);
+  // Face normals are set and outward.
+  for (auto f : p.mesh.faces()) {
+    const auto c = p.mesh.calc_face_centroid(f) - OpenMesh::Vec3d(0.5, 0.5, 0.5);
+    EXPECT_NEAR(OpenMesh::dot(p.mesh.normal(f), c), 0.5, 1e-12);
+  }
+}
+
+TEST(PrepFeatures, SharpDetectionCanBeSwitchedOff) {
+  PrepOptions o;
+  o.detect_sharp_edges = false;
+  const PreparedMesh p = prepare_mesh(testing::make_cube(), o);
+  EXPECT_EQ(count_edges(p, kEdgeSharp), 0u);
+  EXPECT_EQ(count_corners(p), 0u);
+}
+
+TEST(PrepFeatures, ChamferCubeDependsOnTheAngle) {
+  // Faces meet at 45° (cube face to chamfer) and ~35° (chamfer to corner triangle).
+  const PolygonSoup s = testing::load_off_for_test(data_path("chamfer-cube.off"));
+  const PreparedMesh at60 = prepare_mesh(s, with_angle(60));
+  EXPECT_EQ(count_edges(at60, kEdgeSharp), 0u);
+  EXPECT_EQ(at60.report.sharp_candidates, 0u);
+  const PreparedMesh at40 = prepare_mesh(s, with_angle(40));
+  EXPECT_EQ(count_edges(at40, kEdgeSharp), 24u);
+  EXPECT_EQ(at40.report.sharp_completed, 0u);  // closed loops: nothing dangles
+}
+
+TEST(PrepFeatures, CylinderRimsAreSharpWithoutCorners) {
+  const PreparedMesh p = prepare_mesh(testing::load_obj_for_test(data_path("cylinder.obj")));
+  EXPECT_EQ(count_edges(p, kEdgeSharp), 40u);
+  EXPECT_EQ(count_corners(p), 0u);
+  EXPECT_EQ(count_edges(p, kEdgeBoundary), 0u);
+}
+
+TEST(PrepFeatures, CornerAngleControlsTurningVertices) {
+  // The 20-gon rim turns by 18° per vertex: corners once the corner angle is below that.
+  PrepOptions o;
+  o.corner_angle_degrees = 10;
+  const PreparedMesh p = prepare_mesh(testing::load_obj_for_test(data_path("cylinder.obj")), o);
+  EXPECT_EQ(count_corners(p), 40u);
+}
+
+TEST(PrepFeatures, FandiskHasFeatureChainsAndCorners) {
+  const PreparedMesh p = prepare_mesh(testing::load_off_for_test(data_path("fandisk.off")));
+  const std::size_t sharp = count_edges(p, kEdgeSharp);
+  EXPECT_GT(sharp, 300u);
+  EXPECT_GT(count_corners(p), 10u);
+  EXPECT_EQ(sharp, p.report.sharp_candidates - p.report.sharp_isolated_dropped +
+                       p.report.sharp_completed);
+  // After filtering no sharp edge is isolated, and every corner is a feature vertex.
+  std::vector<int> feature(p.mesh.n_vertices(), 0);
+  for (auto e : p.mesh.edges()) {
+    if (!p.is_feature_edge(e)) continue;
+    ++feature[p.mesh.from_vertex_handle(p.mesh.halfedge_handle(e, 0)).idx()];
+    ++feature[p.mesh.to_vertex_handle(p.mesh.halfedge_handle(e, 0)).idx()];
+  }
+  for (auto e : p.mesh.edges()) {
+    if (!(p.edge_flags[e.idx()] & kEdgeSharp)) continue;
+    const auto h = p.mesh.halfedge_handle(e, 0);
+    EXPECT_GT(feature[p.mesh.from_vertex_handle(h).idx()] + feature[p.mesh.to_vertex_handle(h).idx()], 2);
+  }
+  for (auto v : p.mesh.vertices()) {
+    if (p.is_corner(v)) {
+      EXPECT_TRUE(p.vertex_flags[v.idx()] & kVertexBoundary);
+    }
+    EXPECT_EQ(feature[v.idx()] > 0, (p.vertex_flags[v.idx()] & kVertexBoundary) != 0);
+    if (feature[v.idx()] > 0 && feature[v.idx()] != 2) {
+      EXPECT_TRUE(p.is_corner(v));
+    }
+  }
+}
+
+// A flat 5×5 grid of triangles with the centre point raised by `height`.
+PolygonSoup tent(double height) {
+  PolygonSoup s;
+  for (int j = 0; j < 5; ++j) {
+    for (int i = 0; i < 5; ++i) s.points.emplace_back(i, j, (i == 2 && j == 2) ? height : 0.0);
+  }
+  for (int j = 0; j < 4; ++j) {
+    for (int i = 0; i < 4; ++i) {
+      const std::uint32_t a = j * 5 + i, b = a + 1, c = a + 6, d = a + 5;
+      // Diagonals towards the centre so the raised point has 8 spokes.
+      const bool flip = (i < 2) != (j < 2);
+      const std::uint32_t t0[3] = {a, b, flip ? d : c}, t1[3] = {flip ? b : a, c, d};
+      s.add_face(t0);
+      s.add_face(t1);
+    }
+  }
+  return s;
+}
+
+TEST(PrepFeatures, GridInteriorIsSmoothAndBoundaryLoopHasFourCorners) {
+  const PreparedMesh p = prepare_mesh(tent(0.0));
+  EXPECT_EQ(count_edges(p, kEdgeSharp), 0u);
+  EXPECT_EQ(count_edges(p, kEdgeBoundary), 16u);
+  EXPECT_EQ(count_corners(p), 4u);  // the square's corners turn by 90°, the rest by 0°
+}
+
+TEST(PrepFeatures, RaisedPointCreasesIntoAStarOfChains) {
+  const PreparedMesh p = prepare_mesh(tent(3.0), with_angle(30));
+  EXPECT_GT(p.report.sharp_candidates, 0u);
+  // The centre is a junction of ≥ 3 sharp edges, hence a corner.
+  const OpenMesh::VertexHandle centre(12);
+  int sharp_at_centre = 0;
+  for (auto h : p.mesh.voh_range(centre)) sharp_at_centre += (p.edge_flags[p.mesh.edge_handle(h).idx()] & kEdgeSharp) ? 1 : 0;
+  EXPECT_GE(sharp_at_centre, 3);
+  EXPECT_TRUE(p.is_corner(centre));
+}
+
+}  // namespace
+}  // namespace acsmesh
