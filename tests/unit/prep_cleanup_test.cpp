@@ -87,7 +87,7 @@ TEST(PrepCleanup, RemovesDuplicateAndDegenerateFaces) {
   const PreparedMesh p = prepare_mesh(s);
   EXPECT_EQ(p.report.duplicate_faces_removed, 2u);
   EXPECT_EQ(p.report.degenerate_faces_removed, 3u);
-  EXPECT_EQ(p.report.repeated_corners_dropped, 1u);  // 4 4 5 -> 4 5
+  EXPECT_EQ(p.report.repeated_corners_dropped, 1u);       // 4 4 5 -> 4 5
   EXPECT_EQ(p.report.unreferenced_vertices_removed, 1u);  // point 8
   EXPECT_EQ(p.mesh.n_faces(), 6u);
   EXPECT_EQ(p.report.non_manifold_edges, 0u);

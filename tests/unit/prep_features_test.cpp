@@ -81,8 +81,8 @@ TEST(PrepFeatures, FandiskHasFeatureChainsAndCorners) {
   const std::size_t sharp = count_edges(p, kEdgeSharp);
   EXPECT_GT(sharp, 300u);
   EXPECT_GT(count_corners(p), 10u);
-  EXPECT_EQ(sharp, p.report.sharp_candidates - p.report.sharp_isolated_dropped +
-                       p.report.sharp_completed);
+  EXPECT_EQ(sharp,
+            p.report.sharp_candidates - p.report.sharp_isolated_dropped + p.report.sharp_completed);
   // After filtering no sharp edge is isolated, and every corner is a feature vertex.
   std::vector<int> feature(p.mesh.n_vertices(), 0);
   for (auto e : p.mesh.edges()) {
@@ -93,7 +93,8 @@ TEST(PrepFeatures, FandiskHasFeatureChainsAndCorners) {
   for (auto e : p.mesh.edges()) {
     if (!(p.edge_flags[e.idx()] & kEdgeSharp)) continue;
     const auto h = p.mesh.halfedge_handle(e, 0);
-    EXPECT_GT(feature[p.mesh.from_vertex_handle(h).idx()] + feature[p.mesh.to_vertex_handle(h).idx()], 2);
+    EXPECT_GT(
+        feature[p.mesh.from_vertex_handle(h).idx()] + feature[p.mesh.to_vertex_handle(h).idx()], 2);
   }
   for (auto v : p.mesh.vertices()) {
     if (p.is_corner(v)) {
@@ -138,7 +139,8 @@ TEST(PrepFeatures, RaisedPointCreasesIntoAStarOfChains) {
   // The centre is a junction of ≥ 3 sharp edges, hence a corner.
   const OpenMesh::VertexHandle centre(12);
   int sharp_at_centre = 0;
-  for (auto h : p.mesh.voh_range(centre)) sharp_at_centre += (p.edge_flags[p.mesh.edge_handle(h).idx()] & kEdgeSharp) ? 1 : 0;
+  for (auto h : p.mesh.voh_range(centre))
+    sharp_at_centre += (p.edge_flags[p.mesh.edge_handle(h).idx()] & kEdgeSharp) ? 1 : 0;
   EXPECT_GE(sharp_at_centre, 3);
   EXPECT_TRUE(p.is_corner(centre));
 }

@@ -12,16 +12,32 @@
 namespace acsmesh {
 namespace {
 
-const char* const kTopKeys[] = {"vertices",       "faces",          "edges",
-                                "faces_by_degree", "components",     "boundary_loops",
-                                "boundary_edges", "sharp_edges",    "non_manifold_edges",
-                                "corners",        "closed_component_genus", "bbox",
-                                "diagonal",       "prep"};
-const char* const kPrepKeys[] = {"repeated_corners_dropped", "vertices_merged",
-                                 "unreferenced_vertices_removed", "degenerate_faces_removed",
-                                 "duplicate_faces_removed", "faces_flipped", "non_manifold_edges",
-                                 "non_manifold_vertices_split", "orientation_cuts",
-                                 "sharp_candidates", "sharp_isolated_dropped", "sharp_completed",
+const char* const kTopKeys[] = {"vertices",
+                                "faces",
+                                "edges",
+                                "faces_by_degree",
+                                "components",
+                                "boundary_loops",
+                                "boundary_edges",
+                                "sharp_edges",
+                                "non_manifold_edges",
+                                "corners",
+                                "closed_component_genus",
+                                "bbox",
+                                "diagonal",
+                                "prep"};
+const char* const kPrepKeys[] = {"repeated_corners_dropped",
+                                 "vertices_merged",
+                                 "unreferenced_vertices_removed",
+                                 "degenerate_faces_removed",
+                                 "duplicate_faces_removed",
+                                 "faces_flipped",
+                                 "non_manifold_edges",
+                                 "non_manifold_vertices_split",
+                                 "orientation_cuts",
+                                 "sharp_candidates",
+                                 "sharp_isolated_dropped",
+                                 "sharp_completed",
                                  "seconds"};
 
 TEST(PrepSummary, CubeFacts) {
@@ -41,7 +57,8 @@ TEST(PrepSummary, CubeFacts) {
 }
 
 TEST(PrepSummary, JsonHasEveryDocumentedKey) {
-  const MeshSummary s = summarize(prepare_mesh(testing::load_obj_for_test(testing::data_path("suzanne.obj"))));
+  const MeshSummary s =
+      summarize(prepare_mesh(testing::load_obj_for_test(testing::data_path("suzanne.obj"))));
   const nlohmann::json j = nlohmann::json::parse(to_json(s));
   for (const char* k : kTopKeys) EXPECT_TRUE(j.contains(k)) << k;
   for (const char* k : kPrepKeys) EXPECT_TRUE(j["prep"].contains(k)) << k;
@@ -50,7 +67,8 @@ TEST(PrepSummary, JsonHasEveryDocumentedKey) {
   EXPECT_EQ(j["components"].get<std::size_t>(), 3u);
   EXPECT_EQ(j["bbox"]["min"].size(), 3u);
   std::size_t by_degree = 0;
-  for (const auto& [degree, count] : j["faces_by_degree"].items()) by_degree += count.get<std::size_t>();
+  for (const auto& [degree, count] : j["faces_by_degree"].items())
+    by_degree += count.get<std::size_t>();
   EXPECT_EQ(by_degree, j["faces"].get<std::size_t>());
   EXPECT_EQ(nlohmann::json::parse(to_json(s, -1)), j);  // compact form, same content
 }
@@ -60,7 +78,8 @@ TEST(PrepSummary, EveryJsonKeyIsDocumented) {
   ASSERT_TRUE(in.good()) << "docs/mesh-info.md missing";
   std::stringstream doc;
   doc << in.rdbuf();
-  for (const char* k : kTopKeys) EXPECT_NE(doc.str().find(std::string("`") + k + "`"), std::string::npos) << k;
+  for (const char* k : kTopKeys)
+    EXPECT_NE(doc.str().find(std::string("`") + k + "`"), std::string::npos) << k;
   for (const char* k : kPrepKeys) {
     EXPECT_NE(doc.str().find(std::string("`prep.") + k + "`"), std::string::npos) << k;
   }

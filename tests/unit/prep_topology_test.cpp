@@ -32,7 +32,8 @@ std::vector<Loop> faces_as_origins(const PreparedMesh& p) {
   std::vector<Loop> out;
   for (auto f : p.mesh.faces()) {
     Loop ids;
-    for (auto h : p.mesh.fh_range(f)) ids.push_back(p.vertex_origin[p.mesh.from_vertex_handle(h).idx()]);
+    for (auto h : p.mesh.fh_range(f))
+      ids.push_back(p.vertex_origin[p.mesh.from_vertex_handle(h).idx()]);
     out.push_back(canonical(ids));
   }
   return out;
@@ -95,8 +96,8 @@ TEST(PrepOrientation, MoebiusStripGetsAnOrientationCut) {
     const double u = 2 * std::numbers::pi * i / n;
     for (int side = -1; side <= 1; side += 2) {
       const double w = 0.3 * side, t = u / 2;
-      s.points.emplace_back((1 + w * std::cos(t)) * std::cos(u), (1 + w * std::cos(t)) * std::sin(u),
-                            w * std::sin(t));
+      s.points.emplace_back((1 + w * std::cos(t)) * std::cos(u),
+                            (1 + w * std::cos(t)) * std::sin(u), w * std::sin(t));
     }
   }
   for (int i = 0; i < n; ++i) {
@@ -120,8 +121,8 @@ TEST(PrepTopology, BeetleNonManifoldEdgesAreCutAndEveryFaceKept) {
   const PolygonSoup s = load_obj_for_test(data_path("beetle.obj"));
   const PreparedMesh p = prepare_mesh(s);
   EXPECT_EQ(p.report.non_manifold_edges, 47u);
-  EXPECT_EQ(p.mesh.n_faces() + p.report.degenerate_faces_removed + p.report.duplicate_faces_removed,
-            s.num_faces());
+  // beetle has no degenerate or duplicate faces: every input face must be in the mesh.
+  EXPECT_EQ(p.mesh.n_faces(), s.num_faces());
   EXPECT_TRUE(halfedge_problem(p.mesh).empty()) << halfedge_problem(p.mesh);
   // Every kept input face is a mesh face, up to orientation.
   std::multiset<Loop> mesh_sets;
@@ -135,7 +136,7 @@ TEST(PrepTopology, BeetleNonManifoldEdgesAreCutAndEveryFaceKept) {
     std::sort(in.begin(), in.end());
     missing += mesh_sets.count(in) == 0;
   }
-  EXPECT_EQ(missing, p.report.degenerate_faces_removed + p.report.duplicate_faces_removed);
+  EXPECT_EQ(missing, 0u);
   // Non-manifold input edges: ≥ 3 mesh edge copies, each boundary and non-manifold.
   std::size_t nm_copies = 0;
   for (auto e : p.mesh.edges()) {

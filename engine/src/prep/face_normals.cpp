@@ -16,7 +16,8 @@ std::vector<Eigen::Vector3d> compute_face_normals(const FlatMesh& flat, PolyMesh
     const double len = n.norm();
     if (len > 0.0) n /= len;
     normals[f] = n;
-    mesh.set_normal(OpenMesh::FaceHandle(static_cast<int>(f)), OpenMesh::Vec3d(n.x(), n.y(), n.z()));
+    mesh.set_normal(OpenMesh::FaceHandle(static_cast<int>(f)),
+                    OpenMesh::Vec3d(n.x(), n.y(), n.z()));
   }
   return normals;
 }

@@ -71,7 +71,8 @@ void build_halfedge_mesh(const FlatMesh& flat, const EdgeTable& table,
   for (std::size_t v = 0; v < nv; ++v) {
     const std::uint32_t p = v < np ? static_cast<std::uint32_t>(v) : extra_point[v - np];
     const Eigen::Vector3d& x = flat.points[p];
-    mesh.set_point(OpenMesh::VertexHandle(static_cast<int>(v)), OpenMesh::Vec3d(x.x(), x.y(), x.z()));
+    mesh.set_point(OpenMesh::VertexHandle(static_cast<int>(v)),
+                   OpenMesh::Vec3d(x.x(), x.y(), x.z()));
     out.vertex_origin[v] = flat.point_origin[p];
   }
 

@@ -127,7 +127,7 @@ std::string to_text(const MeshSummary& s) {
     << "faces               " << s.faces;
   const char* sep = " (";
   for (const auto& [degree, count] : s.faces_by_degree) {
-    o << sep << count << (degree == 3 ? " triangles" : degree == 4 ? " quads" : "") ;
+    o << sep << count << (degree == 3 ? " triangles" : degree == 4 ? " quads" : "");
     if (degree > 4) o << " " << degree << "-gons";
     sep = ", ";
   }

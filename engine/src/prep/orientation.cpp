@@ -59,8 +59,8 @@ std::vector<std::uint8_t> orient_faces(FlatMesh& mesh, EdgeTable& table, bool or
           continue;
         }
         const std::uint32_t s = table.edge_start[e];
-        const std::uint32_t d = table.edge_corners[s] == c ? table.edge_corners[s + 1]
-                                                           : table.edge_corners[s];
+        const std::uint32_t d =
+            table.edge_corners[s] == c ? table.edge_corners[s + 1] : table.edge_corners[s];
         const std::uint32_t h = mesh.corner_face[d];
         // Same start vertex = same direction along the edge: one of the two must turn.
         const std::uint8_t want = flip[g] ^ (mesh.corners[c] == mesh.corners[d] ? 1 : 0);
@@ -78,7 +78,8 @@ std::vector<std::uint8_t> orient_faces(FlatMesh& mesh, EdgeTable& table, bool or
     bool invert = false;
     std::size_t flipped = 0;
     for (std::size_t i = begin; i < tail; ++i) flipped += flip[order[i]];
-    const double vol = orient_outward && closed ? signed_volume6(mesh, order, begin, tail, flip) : 0.0;
+    const double vol =
+        orient_outward && closed ? signed_volume6(mesh, order, begin, tail, flip) : 0.0;
     if (vol != 0.0) {
       invert = vol < 0.0;
     } else {

@@ -47,10 +47,10 @@ struct EdgeTable {
 // Bounding-box diagonal of the points the faces use; checks indices and finiteness.
 double referenced_diagonal(const PolygonSoup& soup, const char* source);
 
-// Merges points within tolerance (absolute; D is the diagonal) and keeps only referenced points; returns for each
-// soup point its representative soup index (kNone if unreferenced).
-std::vector<std::uint32_t> weld_vertices(const PolygonSoup& soup, double tolerance,
-                                         double diagonal, PrepReport& report);
+// Merges points within tolerance (absolute; D is the diagonal) and keeps only referenced points;
+// returns for each soup point its representative soup index (kNone if unreferenced).
+std::vector<std::uint32_t> weld_vertices(const PolygonSoup& soup, double tolerance, double diagonal,
+                                         PrepReport& report);
 
 // Builds the faces over representatives, dropping repeats, degenerate and duplicate faces, and
 // compacts the points to those still used.

@@ -61,8 +61,7 @@ PreparedMesh prepare_mesh(PolygonSoup soup, const PrepOptions& options) {
   const std::vector<Eigen::Vector3d> normals = prep::compute_face_normals(flat, out.mesh);
   prep::detect_sharp_edges(out.mesh, normals, options, out.edge_flags, report);
   prep::mark_corners(out.mesh, out.edge_flags, options.corner_angle_degrees, out.vertex_flags);
-  report.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
 

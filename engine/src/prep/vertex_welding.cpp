@@ -70,8 +70,7 @@ double referenced_diagonal(const PolygonSoup& soup, const char* source) {
     throw InputError(InputError::Kind::kMalformed, source, "", "face offsets do not match corners");
   }
   if (soup.points.size() >= kNone || soup.corners.size() >= kNone) {
-    throw InputError(InputError::Kind::kTooLarge, source, "",
-                     "more than 2^32-1 points or corners");
+    throw InputError(InputError::Kind::kTooLarge, source, "", "more than 2^32-1 points or corners");
   }
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY);
   Eigen::Vector3d hi = Eigen::Vector3d::Constant(-INFINITY);
@@ -83,8 +82,8 @@ double referenced_diagonal(const PolygonSoup& soup, const char* source) {
     for (std::uint32_t v : soup.face(f)) {
       if (v >= soup.points.size()) {
         throw InputError(InputError::Kind::kIndexOutOfRange, source, "face " + std::to_string(f),
-                         "vertex index " + std::to_string(v) + " >= " +
-                             std::to_string(soup.points.size()) + " points");
+                         "vertex index " + std::to_string(v) +
+                             " >= " + std::to_string(soup.points.size()) + " points");
       }
       const Eigen::Vector3d& p = soup.points[v];
       if (!p.allFinite()) {
@@ -98,8 +97,8 @@ double referenced_diagonal(const PolygonSoup& soup, const char* source) {
   return soup.corners.empty() ? 0.0 : (hi - lo).norm();
 }
 
-std::vector<std::uint32_t> weld_vertices(const PolygonSoup& soup, double tolerance,
-                                         double diagonal, PrepReport& report) {
+std::vector<std::uint32_t> weld_vertices(const PolygonSoup& soup, double tolerance, double diagonal,
+                                         PrepReport& report) {
   const std::size_t n = soup.points.size();
   std::vector<std::uint32_t> rep(n, kNone);
   std::vector<std::uint8_t> used(n, 0);
