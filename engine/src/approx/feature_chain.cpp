@@ -10,7 +10,7 @@ namespace {
 // an end, or a branching point.
 OpenMesh::HalfedgeHandle next_feature(const PreparedMesh& prepared, OpenMesh::VertexHandle v,
                                       OpenMesh::EdgeHandle came_from) {
-  if (prepared.is_corner(v)) return {};
+  if (prepared.is_corner(v)) return OpenMesh::HalfedgeHandle();
   const PolyMesh& mesh = prepared.mesh;
   OpenMesh::HalfedgeHandle found;
   int count = 0;
