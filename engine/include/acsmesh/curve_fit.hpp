@@ -21,9 +21,10 @@ class CurveFit {
  public:
   // Fits the chain (ordered along the curve) and evaluates where `at` projects onto it.
   // straight_tolerance: max distance to the best line (model units) for a straight chain;
-  // fit_tolerance: max distance of a point to the fitted polynomial curve.
+  // fit_tolerance: max distance of a point to the fitted polynomial curve; max_degree: up to 6
+  // follows exact curves over long arcs, 2 smooths noisy chains (least squares, 3 unknowns).
   static CurveFit fit(std::span<const Eigen::Vector3d> chain, const Eigen::Vector3d& at,
-                      double straight_tolerance, double fit_tolerance);
+                      double straight_tolerance, double fit_tolerance, int max_degree = 6);
 
   CurveFitResult result() const { return result_; }
   double curvature() const { return curvature_; }

@@ -22,7 +22,7 @@ const char* to_string(CurveFitResult result) {
 }
 
 CurveFit CurveFit::fit(std::span<const Eigen::Vector3d> chain, const Eigen::Vector3d& at,
-                       double straight_tolerance, double fit_tolerance) {
+                       double straight_tolerance, double fit_tolerance, int max_degree) {
   CurveFit f;
   const std::size_t n = chain.size();
   if (n < 3) return f;
@@ -69,7 +69,7 @@ CurveFit CurveFit::fit(std::span<const Eigen::Vector3d> chain, const Eigen::Vect
   }
   // Degree up to 6 (a 270° arc is then within 1 % in curvature), leaving at least one degree
   // of freedom for the residual check.
-  const int degree = static_cast<int>(std::min<std::size_t>(6, n >= 4 ? n - 2 : 2));
+  const int degree = std::clamp(static_cast<int>(n >= 4 ? n - 2 : 2), 2, std::clamp(max_degree, 2, 6));
   Eigen::MatrixXd vander(static_cast<Eigen::Index>(n), degree + 1);
   Eigen::MatrixXd xyz(static_cast<Eigen::Index>(n), 3);
   for (std::size_t i = 0; i < n; ++i) {

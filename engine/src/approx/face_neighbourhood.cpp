@@ -35,6 +35,7 @@ void NeighbourhoodGatherer::gather(OpenMesh::FaceHandle face, const Neighbourhoo
   }
   out.points.clear();
   out.faces.clear();
+  out.ring_start.assign(1, 0);
   out.centre = face_centroid(mesh, face);
   out.layers_used = 0;
 
@@ -53,6 +54,7 @@ void NeighbourhoodGatherer::gather(OpenMesh::FaceHandle face, const Neighbourhoo
   };
 
   take_face(face);
+  out.ring_start.push_back(static_cast<int>(out.faces.size()));
   std::size_t ring_begin = 0;
   const int target_layers = std::max(0, options.layers);
   for (int layer = 1; layer <= options.max_layers; ++layer) {
@@ -68,6 +70,7 @@ void NeighbourhoodGatherer::gather(OpenMesh::FaceHandle face, const Neighbourhoo
       }
     }
     if (out.faces.size() == ring_end) break;  // nothing new is reachable
+    out.ring_start.push_back(static_cast<int>(out.faces.size()));
     ring_begin = ring_end;
     out.layers_used = layer;
   }

@@ -128,8 +128,9 @@ PrincipalCurvatures ParametricSurface::curvatures(double u, double v) const {
 
 SurfaceParameter ParametricSurface::closest_parameter(const Eigen::Vector3d& p) const {
   // The coarse grid must be fine enough that the best sample lies in the basin of the true
-  // minimum; 96 × 48 samples resolves every surface used here.
-  constexpr int kSamplesU = 96, kSamplesV = 48;
+  // minimum; 48 × 24 samples resolves every surface used here (tested with offsets up to a
+  // third of the smallest curvature radius).
+  constexpr int kSamplesU = 48, kSamplesV = 24;
   SurfaceParameter best;
   double best_d2 = std::numeric_limits<double>::infinity();
   for (int i = 0; i < kSamplesU; ++i) {

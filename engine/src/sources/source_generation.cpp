@@ -1,0 +1,329 @@
+#include "acsmesh/source_generation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "acsmesh/curve_fit.hpp"
+#include "acsmesh/feature_chain.hpp"
+#include "acsmesh/input_error.hpp"
+
+namespace acsmesh {
+
+const char* to_string(ReuseMode mode) {
+  switch (mode) {
+    case ReuseMode::kFaceOnly: return "0";
+    case ReuseMode::kFirstRing: return "01";
+    case ReuseMode::kTwoRings: return "012";
+  }
+  return "?";
+}
+
+std::optional<ReuseMode> reuse_mode_from_string(std::string_view text) {
+  if (text == "0") return ReuseMode::kFaceOnly;
+  if (text == "01") return ReuseMode::kFirstRing;
+  if (text == "012") return ReuseMode::kTwoRings;
+  return std::nullopt;
+}
+
+SourceGenerationOptions SourceGenerationOptions::for_diagonal(double d) {
+  SourceGenerationOptions o;
+  o.sizing = CurvatureSizing::for_diagonal(d);
+  return o;
+}
+
+void validate(const SourceGenerationOptions& o) {
+  validate(o.sizing);
+  auto bad = [](const char* name, const std::string& why) {
+    throw InputError(InputError::Kind::kInvalidParameter, "sources", name, why);
+  };
+  if (o.neighbourhood.layers < 0 || o.neighbourhood.layers > 16) bad("layers", "must be in [0, 16]");
+  if (o.neighbourhood.min_points < 6 || o.neighbourhood.min_points > 10000)
+    bad("min_points", "must be in [6, 10000] (a quadric has 6 coefficients)");
+  if (o.neighbourhood.max_layers < o.neighbourhood.layers || o.neighbourhood.max_layers > 32)
+    bad("max_layers", "must be in [layers, 32]");
+  if (!(o.acceptance > 0) || !std::isfinite(o.acceptance)) bad("acceptance", "must be > 0");
+  if (!(o.reuse_normal_cos >= -1 && o.reuse_normal_cos <= 1))
+    bad("reuse_normal_cos", "must be in [-1, 1]");
+  if (o.contour_edges_each_side < 1 || o.contour_edges_each_side > 64)
+    bad("contour_edges_each_side", "must be in [1, 64]");
+  if (o.threads < 0 || o.threads > 1024) bad("threads", "must be in [0, 1024]");
+}
+
+namespace {
+
+Eigen::Vector3d to_eigen(const OpenMesh::Vec3d& p) { return {p[0], p[1], p[2]}; }
+
+// Per-thread worker: fits, curvature sources and contour sources for single faces.
+class FaceWorker {
+ public:
+  FaceWorker(const PreparedMesh& prepared, const SourceGenerationOptions& options)
+      : prepared_(prepared), options_(options), gatherer_(prepared) {}
+
+  const FaceNeighbourhood& neighbourhood() const { return nb_; }
+
+  // Gathers the face's point set and fits; `tolerance` receives the acceptance bound.
+  QuadricFit fit(OpenMesh::FaceHandle f, double& tolerance) {
+    gatherer_.gather(f, options_.neighbourhood, nb_);
+    tolerance = options_.acceptance * nb_.average_radius;
+    return QuadricFit::fit(nb_.points, nb_.centre, face_normal(f), tolerance);
+  }
+
+  Eigen::Vector3d face_normal(OpenMesh::FaceHandle f) const {
+    return to_eigen(prepared_.mesh.normal(f));
+  }
+
+  // The curvature source of face f from a fit (its own or a neighbour's).
+  bool face_source(const QuadricFit& q, OpenMesh::FaceHandle f, MetricSource& source,
+                   FaceCurvature& curvature) const {
+    const Eigen::Vector3d centre = face_centroid(prepared_.mesh, f);
+    const PrincipalCurvatures pc = q.curvatures_at(centre);
+    if (!std::isfinite(pc.k1) || !std::isfinite(pc.k2) || !pc.d1.allFinite()) return false;
+    source.position = q.project(centre);
+    source.metric = metric_from_curvature(pc.k1, pc.k2, pc.d1, pc.d2, pc.normal, options_.sizing);
+    source.origin = SourceOrigin::kFaceCurvature;
+    curvature.valid = true;
+    curvature.position = source.position;
+    curvature.curvatures = pc;
+    return true;
+  }
+
+  // Contour sources along the feature edges of face f, on the surface of fit q.
+  void contour_sources(const QuadricFit& q, double tolerance, OpenMesh::FaceHandle f,
+                       std::vector<MetricSource>& out, SourceStatistics& stats) {
+    const PolyMesh& mesh = prepared_.mesh;
+    for (auto h : mesh.fh_range(f)) {
+      const OpenMesh::EdgeHandle e = mesh.edge_handle(h);
+      if (!prepared_.is_feature_edge(e)) continue;
+      ++stats.contour_edges;
+      const auto chain = feature_chain(prepared_, e, options_.contour_edges_each_side);
+      raw_.clear();
+      chain_.clear();
+      double length = 0.0;
+      for (auto v : chain) {
+        raw_.push_back(to_eigen(mesh.point(v)));
+        chain_.push_back(q.project(raw_.back()));
+        if (raw_.size() > 1) length += (raw_.back() - raw_[raw_.size() - 2]).norm();
+      }
+      const Eigen::Vector3d p0 = to_eigen(mesh.point(mesh.from_vertex_handle(h)));
+      const Eigen::Vector3d p1 = to_eigen(mesh.point(mesh.to_vertex_handle(h)));
+      // Straight enough when the sagitta stays below that of a curve whose size γc/κ would
+      // reach h_max: such a contour cannot refine the metric.
+      const double straight =
+          std::max(1e-9 * length, options_.sizing.gamma_c / options_.sizing.h_max * length *
+                                      length / 8.0);
+      // The paper projects the chain onto the face's quadric, which removes noise. On exact
+      // (CAD) data the projection only adds the quadric's own model error (16 % in curvature on
+      // a 20-gon rim), so a chain that already is a smooth curve to 2e-4 of its length is
+      // used as it is; a noisy one is projected and smoothed by a least-squares parabola.
+      CurveFit c = CurveFit::fit(raw_, 0.5 * (p0 + p1), straight, 2e-4 * length);
+      if (c.result() != CurveFitResult::kCurved && c.result() != CurveFitResult::kStraight) {
+        c = CurveFit::fit(chain_, q.project(0.5 * (p0 + p1)), straight, tolerance, 2);
+      }
+      const Eigen::Vector3d mid = q.project(0.5 * (p0 + p1));
+      if (c.result() == CurveFitResult::kStraight) {
+        ++stats.contour_straight;
+        continue;
+      }
+      if (c.result() != CurveFitResult::kCurved || !(c.curvature() > 0)) {
+        ++stats.contour_failed;
+        continue;
+      }
+      out.push_back(contour_source(mid, c.tangent(), c.curvature(), face_normal(f)));
+      ++stats.contour_sources;
+    }
+  }
+
+ private:
+  // Size γc/κ along the tangent (with the chord bound), γa times that across, within bounds.
+  MetricSource contour_source(const Eigen::Vector3d& at, const Eigen::Vector3d& tangent,
+                              double kappa, const Eigen::Vector3d& normal) const {
+    const CurvatureSizing& s = options_.sizing;
+    double h = s.gamma_c / kappa;
+    if (s.chord_tolerance > 0) h = std::min(h, std::sqrt(8.0 * s.chord_tolerance / kappa));
+    h = std::clamp(h, s.h_min, s.h_max);
+    const double across = std::min(s.h_max, s.gamma_a * h);
+    Eigen::Vector3d u = normal - normal.dot(tangent) * tangent;
+    if (u.norm() < 1e-8) u = tangent.unitOrthogonal();
+    u.normalize();
+    Eigen::Matrix3d r;
+    r.col(0) = tangent;
+    r.col(1) = u;
+    r.col(2) = tangent.cross(u);
+    MetricSource src;
+    src.position = at;
+    src.metric = Metric::from_sizes(h, across, across, r);
+    src.origin = SourceOrigin::kContourCurvature;
+    return src;
+  }
+
+  const PreparedMesh& prepared_;
+  const SourceGenerationOptions& options_;
+  NeighbourhoodGatherer gatherer_;
+  FaceNeighbourhood nb_;
+  std::vector<Eigen::Vector3d> raw_, chain_;
+};
+
+void count_fit(const QuadricFit& q, SourceStatistics& stats) {
+  ++stats.fits;
+  if (q.ok()) {
+    ++stats.accepted_fits;
+  } else {
+    ++stats.rejected[static_cast<std::size_t>(q.rejection())];
+  }
+}
+
+void add_stats(SourceStatistics& total, const SourceStatistics& part) {
+  total.fits += part.fits;
+  total.accepted_fits += part.accepted_fits;
+  for (std::size_t k = 0; k < total.rejected.size(); ++k) total.rejected[k] += part.rejected[k];
+  total.face_sources += part.face_sources;
+  total.contour_edges += part.contour_edges;
+  total.contour_sources += part.contour_sources;
+  total.contour_straight += part.contour_straight;
+  total.contour_failed += part.contour_failed;
+}
+
+// Mode "0": every face fits on its own; faces are independent, so chunks run in parallel and
+// are concatenated in face order (identical output for any thread count).
+void generate_face_only(const PreparedMesh& prepared, const SourceGenerationOptions& options,
+                        GeneratedSources& result) {
+  const std::size_t n = prepared.mesh.n_faces();
+  constexpr std::size_t kChunk = 1024;
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  struct Chunk {
+    std::vector<MetricSource> faces, contours;
+    SourceStatistics stats;
+  };
+  std::vector<Chunk> parts(chunks);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1), [&](const auto& range) {
+    FaceWorker worker(prepared, options);
+    for (std::size_t c = range.begin(); c != range.end(); ++c) {
+      Chunk& part = parts[c];
+      for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
+        OpenMesh::FaceHandle f(static_cast<int>(i));
+        double tolerance = 0.0;
+        QuadricFit q = worker.fit(f, tolerance);
+        count_fit(q, part.stats);
+        if (!q.ok()) continue;
+        MetricSource src;
+        FaceCurvature fc;
+        if (!worker.face_source(q, f, src, fc)) continue;
+        part.faces.push_back(src);
+        ++part.stats.face_sources;
+        if (options.keep_face_curvatures) result.face_curvatures[i] = fc;
+        if (options.contour_sources) worker.contour_sources(q, tolerance, f, part.contours, part.stats);
+      }
+    }
+  });
+  for (const Chunk& part : parts) {
+    result.sources.insert(result.sources.end(), part.faces.begin(), part.faces.end());
+    add_stats(result.stats, part.stats);
+  }
+  for (const Chunk& part : parts) {
+    result.sources.insert(result.sources.end(), part.contours.begin(), part.contours.end());
+  }
+}
+
+// Modes "01"/"012": greedy in face order; a fit also serves the uncovered faces of its first
+// one or two rings that pass the reuse checks. Sequential, hence deterministic.
+void generate_with_reuse(const PreparedMesh& prepared, const SourceGenerationOptions& options,
+                         GeneratedSources& result) {
+  const PolyMesh& mesh = prepared.mesh;
+  const std::size_t n = mesh.n_faces();
+  const int rings = options.reuse == ReuseMode::kFirstRing ? 1 : 2;
+  std::vector<std::optional<MetricSource>> per_face(n);
+  std::vector<MetricSource> contours;
+  std::vector<bool> covered(n, false);
+  std::vector<int> reached;
+  FaceWorker worker(prepared, options);
+  SourceStatistics& stats = result.stats;
+
+  auto serve = [&](const QuadricFit& q, double tolerance, OpenMesh::FaceHandle g) {
+    MetricSource src;
+    FaceCurvature fc;
+    if (!worker.face_source(q, g, src, fc)) return false;
+    per_face[g.idx()] = src;
+    covered[g.idx()] = true;
+    ++stats.face_sources;
+    if (options.keep_face_curvatures) result.face_curvatures[g.idx()] = fc;
+    if (options.contour_sources) worker.contour_sources(q, tolerance, g, contours, stats);
+    return true;
+  };
+
+  for (std::size_t i = 0; i < n; ++i) {
+    if (covered[i]) continue;
+    OpenMesh::FaceHandle f(static_cast<int>(i));
+    double tolerance = 0.0;
+    QuadricFit q = worker.fit(f, tolerance);
+    count_fit(q, stats);
+    if (!q.ok() || !serve(q, tolerance, f)) continue;
+    const FaceNeighbourhood& nb = worker.neighbourhood();
+    const int last_ring = std::min<int>(rings, static_cast<int>(nb.ring_start.size()) - 2);
+    if (last_ring < 1) continue;
+    reached.assign(nb.faces.begin(), nb.faces.end());
+    std::sort(reached.begin(), reached.end());
+    const std::vector<int> offered(nb.faces.begin() + nb.ring_start[1],
+                                   nb.faces.begin() + nb.ring_start[last_ring + 1]);
+    for (int gi : offered) {
+      if (covered[gi]) continue;
+      OpenMesh::FaceHandle g(gi);
+      if (options.reuse_checks) {
+        // Interior: every neighbour of g took part in the fit, so g is not at its rim where a
+        // quadric's curvature is least reliable.
+        bool interior = true;
+        for (auto h : mesh.fh_range(g)) {
+          if (prepared.is_feature_edge(mesh.edge_handle(h))) continue;
+          OpenMesh::FaceHandle o = mesh.opposite_face_handle(h);
+          if (o.is_valid() && !std::binary_search(reached.begin(), reached.end(), o.idx())) {
+            interior = false;
+            break;
+          }
+        }
+        // The fit's normal over g agrees with g's own normal.
+        const Eigen::Vector3d centre = face_centroid(mesh, g);
+        const bool normal_ok =
+            q.curvatures_at(centre).normal.dot(worker.face_normal(g)) >= options.reuse_normal_cos;
+        if (!interior || !normal_ok) {
+          ++stats.reuse_refused;
+          continue;
+        }
+      }
+      if (serve(q, tolerance, g)) ++stats.reused;
+    }
+  }
+  for (auto& s : per_face) {
+    if (s) result.sources.push_back(*s);
+  }
+  result.sources.insert(result.sources.end(), contours.begin(), contours.end());
+}
+
+}  // namespace
+
+GeneratedSources generate_mesh_sources(const PreparedMesh& prepared,
+                                       const SourceGenerationOptions& options) {
+  validate(options);
+  const auto t0 = std::chrono::steady_clock::now();
+  GeneratedSources result;
+  result.stats.faces = prepared.mesh.n_faces();
+  if (options.keep_face_curvatures) result.face_curvatures.assign(prepared.mesh.n_faces(), {});
+  if (options.reuse == ReuseMode::kFaceOnly) {
+    const int threads =
+        options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+    tbb::task_arena arena(threads);
+    arena.execute([&] { generate_face_only(prepared, options, result); });
+  } else {
+    generate_with_reuse(prepared, options, result);
+  }
+  result.stats.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace acsmesh

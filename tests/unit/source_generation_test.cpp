@@ -1,0 +1,188 @@
+#include "acsmesh/source_generation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "acsmesh/analytic_sources.hpp"
+#include "acsmesh/input_error.hpp"
+#include "acsmesh/mesh_io.hpp"
+#include "acsmesh/metric_nonconformity.hpp"
+#include "acsmesh/t1_mesh_generator.hpp"
+#include "surface_meshes.hpp"
+
+namespace acsmesh {
+namespace {
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+}
+
+GeneratedSources sources_of(const PreparedMesh& prepared, ReuseMode reuse = ReuseMode::kFaceOnly,
+                            int threads = 0) {
+  SourceGenerationOptions o = SourceGenerationOptions::for_diagonal(prepared.diagonal);
+  o.keep_face_curvatures = true;
+  o.reuse = reuse;
+  o.threads = threads;
+  return generate_mesh_sources(prepared, o);
+}
+
+// Relative errors of |k1| and |k2| against 1/r over every face with an accepted fit.
+std::vector<double> sphere_errors(const GeneratedSources& g, double r) {
+  std::vector<double> err;
+  for (const auto& fc : g.face_curvatures) {
+    if (!fc.valid) continue;
+    err.push_back(std::abs(std::abs(fc.curvatures.k1) * r - 1));
+    err.push_back(std::abs(std::abs(fc.curvatures.k2) * r - 1));
+  }
+  return err;
+}
+
+void expect_sphere_accuracy(const PolygonSoup& soup, double r, const char* name) {
+  PreparedMesh prepared = prepare_mesh(soup);
+  GeneratedSources g = sources_of(prepared);
+  std::vector<double> err = sphere_errors(g, r);
+  ASSERT_GT(err.size(), 1.8 * prepared.mesh.n_faces()) << name << ": too many rejected fits";
+  double median = quantile(err, 0.5), p95 = quantile(err, 0.95);
+  std::printf("%s: %zu faces, median %.4f %%, p95 %.4f %%\n", name, prepared.mesh.n_faces(),
+              100 * median, 100 * p95);
+  EXPECT_LE(median, 0.01) << name;
+  EXPECT_LE(p95, 0.05) << name;
+}
+
+TEST(SourceGeneration, SphereCurvatureUniformTriangles) {
+  expect_sphere_accuracy(testing::icosphere(3.0, 4), 3.0, "icosphere");
+}
+
+TEST(SourceGeneration, SphereCurvatureIrregularTriangles) {
+  expect_sphere_accuracy(testing::icosphere(0.02, 4, 0.3, 7), 0.02, "jittered icosphere");
+}
+
+TEST(SourceGeneration, SphereCurvatureQuads) {
+  expect_sphere_accuracy(testing::cube_sphere(50.0, 24), 50.0, "cube sphere");
+}
+
+TEST(SourceGeneration, CylinderCurvatureAndAxis) {
+  const double r = 0.5, h = 4.0;
+  // 96 cells around (3.75° each): the quadric's bias grows with (cell/r)², ~3 % at 48 cells.
+  PreparedMesh prepared = prepare_mesh(testing::tube(r, h, 96, 120));
+  GeneratedSources g = sources_of(prepared);
+  std::vector<double> k1_err, k2_abs, axis_deg;
+  for (std::size_t f = 0; f < g.face_curvatures.size(); ++f) {
+    const auto& fc = g.face_curvatures[f];
+    if (!fc.valid || fc.position.z() < 0.5 || fc.position.z() > h - 0.5) continue;  // interior
+    k1_err.push_back(std::abs(std::abs(fc.curvatures.k1) * r - 1));
+    k2_abs.push_back(std::abs(fc.curvatures.k2) * r);
+    axis_deg.push_back(std::acos(std::min(1.0, std::abs(fc.curvatures.d2.z()))) * 180 / M_PI);
+  }
+  ASSERT_GT(k1_err.size(), 1000u);
+  EXPECT_LE(quantile(k1_err, 0.5), 0.01);
+  EXPECT_LE(quantile(k1_err, 0.95), 0.05);
+  EXPECT_LE(quantile(k2_abs, 0.95), 0.01);
+  EXPECT_LE(quantile(axis_deg, 1.0), 5.0);
+}
+
+// The contour sources of a curve of radius R ask for γc·R along the tangent (curvature 1/R).
+void expect_contour_radius(const GeneratedSources& g, double radius, const char* name,
+                           double q = 1.0, double bound = 0.05) {
+  std::vector<double> err;
+  for (const auto& s : g.sources) {
+    if (s.origin != SourceOrigin::kContourCurvature) continue;
+    double h_tangent = s.metric.sizes()(0);
+    err.push_back(std::abs(h_tangent / (0.15 * radius) - 1));
+  }
+  ASSERT_GT(err.size(), 10u) << name;
+  std::printf("%s: %zu contour sources, median %.3f %%, max %.3f %%\n", name, err.size(),
+              100 * quantile(err, 0.5), 100 * quantile(err, 1.0));
+  EXPECT_LE(quantile(err, q), bound) << name;
+}
+
+TEST(SourceGeneration, ContourCurvatureOnHemisphereBoundary) {
+  const double r = 2.0;
+  PreparedMesh prepared = prepare_mesh(testing::hemisphere(r, 64, 16));
+  GeneratedSources g = sources_of(prepared);
+  EXPECT_GT(g.stats.contour_sources, 0u);
+  expect_contour_radius(g, r, "hemisphere rim");
+}
+
+TEST(SourceGeneration, ContourCurvatureOnNoisyHemisphereBoundary) {
+  // Radial noise of 0.1 % of r on every vertex: the raw rim is no smooth curve any more, so
+  // the chain is projected onto the face's quadric first, which removes most of the noise.
+  const double r = 2.0;
+  PolygonSoup soup = testing::hemisphere(r, 64, 16);
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> noise(-1e-3, 1e-3);
+  for (auto& p : soup.points) p *= 1.0 + noise(rng);
+  PreparedMesh prepared = prepare_mesh(soup);
+  // Curvature is a second derivative: noise of 1 % of an edge still scatters single
+  // estimates, so the median is what is bounded here.
+  expect_contour_radius(sources_of(prepared), r, "noisy hemisphere rim", 0.5, 0.03);
+}
+
+TEST(SourceGeneration, ContourCurvatureOnCylinderRim) {
+  const char* path = ACSMESH_TEST_DATA_DIR "/cylinder.obj";
+  PreparedMesh prepared = prepare_mesh(read_mesh_file(path));
+  GeneratedSources g = sources_of(prepared);
+  // cylinder.obj: radius 1 around the y axis, 20-gon caps; the rim edges are sharp.
+  expect_contour_radius(g, 1.0, "cylinder rim");
+}
+
+TEST(SourceGeneration, IdenticalForOneAndTwoThreads) {
+  PreparedMesh prepared = prepare_mesh(generate_t1_mesh({.seed = 3, .target_vertices = 4000}));
+  GeneratedSources a = sources_of(prepared, ReuseMode::kFaceOnly, 1);
+  GeneratedSources b = sources_of(prepared, ReuseMode::kFaceOnly, 2);
+  ASSERT_EQ(a.sources.size(), b.sources.size());
+  for (std::size_t i = 0; i < a.sources.size(); ++i) {
+    ASSERT_EQ(a.sources[i].position, b.sources[i].position) << i;
+    ASSERT_TRUE(a.sources[i].metric == b.sources[i].metric) << i;
+  }
+}
+
+// T1: the face sources ("0") against the analytic "F" metrics at the same points.
+TEST(SourceGeneration, T1FaceSourcesMatchAnalyticMetric) {
+  PreparedMesh prepared = prepare_mesh(generate_t1_mesh());
+  auto surface = make_t1_surface();
+  SourceGenerationOptions o = SourceGenerationOptions::for_diagonal(prepared.diagonal);
+  o.contour_sources = false;
+  for (ReuseMode mode : {ReuseMode::kFaceOnly, ReuseMode::kFirstRing, ReuseMode::kTwoRings}) {
+    o.reuse = mode;
+    GeneratedSources g = generate_mesh_sources(prepared, o);
+    std::vector<Eigen::Vector3d> at;
+    for (const auto& s : g.sources) at.push_back(s.position);
+    std::vector<MetricSource> exact = analytic_sources(*surface, at, o.sizing);
+    std::vector<double> delta;
+    for (std::size_t i = 0; i < at.size(); ++i)
+      delta.push_back(nonconformity_length_form(g.sources[i].metric, exact[i].metric));
+    std::printf("T1 mode %s: %zu fits for %zu sources; delta_T median %.4f p95 %.4f max %.3f\n",
+                to_string(mode), g.stats.fits, g.sources.size(), quantile(delta, 0.5),
+                quantile(delta, 0.95), quantile(delta, 1.0));
+    EXPECT_GT(g.sources.size(), 0.99 * prepared.mesh.n_faces());
+    EXPECT_LE(quantile(delta, 0.5), 0.05);
+    EXPECT_LE(quantile(delta, 0.95), 0.25);
+    if (mode != ReuseMode::kFaceOnly) {
+      EXPECT_LT(g.stats.fits, g.sources.size() / 2 + 1);
+    }
+  }
+}
+
+TEST(SourceGeneration, RejectsBadParameters) {
+  PreparedMesh prepared = prepare_mesh(testing::icosphere(1.0, 1));
+  SourceGenerationOptions o = SourceGenerationOptions::for_diagonal(prepared.diagonal);
+  o.sizing.h_min = 2 * o.sizing.h_max;
+  EXPECT_THROW(generate_mesh_sources(prepared, o), InputError);
+  o = SourceGenerationOptions::for_diagonal(prepared.diagonal);
+  o.acceptance = std::nan("");
+  EXPECT_THROW(generate_mesh_sources(prepared, o), InputError);
+  o = SourceGenerationOptions::for_diagonal(prepared.diagonal);
+  o.neighbourhood.min_points = 3;
+  EXPECT_THROW(generate_mesh_sources(prepared, o), InputError);
+}
+
+}  // namespace
+}  // namespace acsmesh
