@@ -1,13 +1,16 @@
 // End-to-end timing of reading and preprocessing real meshes, with the plain byte-read time of
 // the same file measured in the same run as the baseline for the reader, and peak memory.
 // Usage: bench_read_prepare [--threads N] [--repeat K] FILE...
+#include <fcntl.h>
+#include <malloc.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
-#include <iterator>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -31,9 +34,22 @@ double peak_rss_mib() {
   return static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
 }
 
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+// The baseline: read(2) of the whole file into a freshly allocated buffer, nothing parsed (a
+// fresh buffer each time, so its page faults count, as they do for the reader's own arrays).
+std::size_t read_bytes(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) return 0;
+  struct stat st {};
+  fstat(fd, &st);
+  std::unique_ptr<char[]> buffer(new char[static_cast<std::size_t>(st.st_size)]);
+  std::size_t done = 0;
+  while (done < static_cast<std::size_t>(st.st_size)) {
+    const ssize_t got = ::read(fd, buffer.get() + done, static_cast<std::size_t>(st.st_size) - done);
+    if (got <= 0) break;
+    done += static_cast<std::size_t>(got);
+  }
+  ::close(fd);
+  return done;
 }
 
 }  // namespace
@@ -47,6 +63,10 @@ int main(int argc, char** argv) {
   app.add_option("--repeat", repeat, "Runs per file; the best is reported")->default_val(3);
   app.add_option("files", files, "Mesh files")->required();
   CLI11_PARSE(app, argc, argv);
+  // Every large buffer comes fresh from mmap, for the baseline and the reader alike, so that
+  // repeats measure the same thing (glibc otherwise starts reusing freed memory after the
+  // first run, which removes the page faults from some runs and not others).
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                             static_cast<std::size_t>(std::max(1, threads)));
 
@@ -57,7 +77,7 @@ int main(int argc, char** argv) {
     std::size_t faces = 0;
     for (int r = 0; r < repeat; ++r) {
       auto t0 = Clock::now();
-      std::string bytes = read_bytes(file);
+      if (read_bytes(file) == 0) return 1;
       best_plain = std::min(best_plain, seconds_since(t0));
       t0 = Clock::now();
       acsmesh::PolygonSoup soup = acsmesh::read_mesh_file(file);

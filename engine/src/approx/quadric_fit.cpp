@@ -6,7 +6,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
-#include <Eigen/QR>
+#include <Eigen/Cholesky>
 
 namespace acsmesh {
 
@@ -58,22 +58,26 @@ QuadricFit QuadricFit::fit(std::span<const Eigen::Vector3d> points, const Eigen:
   q.e1_ = q.e2_.cross(q.n_);
   q.scale_ = radius;
 
-  // Least squares in scaled coordinates: unknowns of similar magnitude, well conditioned.
-  Eigen::MatrixXd a(points.size(), 6);
-  Eigen::VectorXd b(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    Eigen::Vector3d l = q.local(points[i]);
-    a.row(static_cast<Eigen::Index>(i)) << 1.0, l.x(), l.y(), l.x() * l.y(), l.x() * l.x(),
-        l.y() * l.y();
-    b(static_cast<Eigen::Index>(i)) = l.z();
+  // Least squares in scaled coordinates: unknowns of similar magnitude, so the 6×6 normal
+  // equations stay well conditioned and no per-face heap allocation is needed.
+  Eigen::Matrix<double, 6, 6> ata = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> atb = Eigen::Matrix<double, 6, 1>::Zero();
+  for (const auto& p : points) {
+    const Eigen::Vector3d l = q.local(p);
+    Eigen::Matrix<double, 6, 1> row;
+    row << 1.0, l.x(), l.y(), l.x() * l.y(), l.x() * l.x(), l.y() * l.y();
+    ata.selfadjointView<Eigen::Lower>().rankUpdate(row);
+    atb += row * l.z();
   }
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(a);
-  qr.setThreshold(1e-10);
-  if (qr.rank() < 6) {
+  ata = ata.selfadjointView<Eigen::Lower>();
+  Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(ata);
+  // Rank deficiency (e.g. all points on two lines) shows as a vanishing pivot.
+  const Eigen::Matrix<double, 6, 1> pivots = ldlt.vectorD().cwiseAbs();
+  if (ldlt.info() != Eigen::Success || pivots.minCoeff() <= 1e-12 * pivots.maxCoeff()) {
     q.rejection_ = FitRejection::kIllConditioned;
     return q;
   }
-  Eigen::VectorXd c = qr.solve(b);
+  const Eigen::Matrix<double, 6, 1> c = ldlt.solve(atb);
   if (!c.allFinite()) {
     q.rejection_ = FitRejection::kNonFinite;
     return q;

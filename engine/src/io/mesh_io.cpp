@@ -11,6 +11,7 @@
 
 #include "acsmesh/draco_codec.hpp"
 #include "acsmesh/input_error.hpp"
+#include "io/mapped_file.hpp"
 #include "io/obj_format.hpp"
 #include "io/off_format.hpp"
 #include "io/ply_format.hpp"
@@ -160,15 +161,12 @@ PolygonSoup read_mesh_file(const std::filesystem::path& path, const ReadLimits& 
                      "file of " + std::to_string(size) + " bytes exceeds the limit of " +
                          std::to_string(limits.max_bytes));
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) io_error(path, "cannot open the file", errno);
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  in.read(bytes.data(), static_cast<std::streamsize>(size));
-  if (static_cast<std::uintmax_t>(in.gcount()) != size) {
-    io_error(path, "read " + std::to_string(in.gcount()) + " of " + std::to_string(size) + " bytes",
-             errno);
+  if (size == 0) throw InputError(Kind::kTruncated, path.string(), "", "the file is empty");
+  io::MappedFile mapped;
+  if (int err = mapped.open(path.c_str(), static_cast<std::size_t>(size)); err != 0) {
+    io_error(path, "cannot open the file", err);
   }
-  if (bytes.empty()) throw InputError(Kind::kTruncated, path.string(), "", "the file is empty");
+  const std::string_view bytes = mapped.bytes();
 
   std::optional<MeshFormat> format = format_from_content(bytes);
   if (!format) format = format_from_extension(path);

@@ -1,5 +1,7 @@
 #include "io/ply_format.hpp"
 
+#include "mesh/memory_advice.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -240,6 +242,7 @@ class BinaryBody {
         std::uint64_t k = r_.remaining() / stride;
         truncated(el, k, r_.offset() + static_cast<std::size_t>(k) * stride);
       }
+      reserve_large(soup.points, static_cast<std::size_t>(el.count));
       soup.points.resize(static_cast<std::size_t>(el.count));
       const PlyType tx = el.properties[ix[0]].type;
       const bool same = tx == el.properties[ix[1]].type && tx == el.properties[ix[2]].type;
@@ -427,8 +430,8 @@ class BinaryBody {
     const std::size_t min_face = el.min_binary_size() + 3 * ply_type_size(lp.type);
     const auto reserve =
         static_cast<std::size_t>(std::min(el.count, max_records(r_.remaining(), min_face)));
-    soup.face_start.reserve(soup.face_start.size() + reserve);
-    soup.corners.reserve(soup.corners.size() + 3 * reserve);
+    reserve_large(soup.face_start, soup.face_start.size() + reserve);
+    reserve_large(soup.corners, soup.corners.size() + 3 * reserve);
     if (el.properties.size() == 1 && lp.count_type == PlyType::kUint8) {
       if (lp.type == PlyType::kInt32) return faces_fast<std::uint8_t, std::int32_t>(el, soup);
       if (lp.type == PlyType::kUint32) return faces_fast<std::uint8_t, std::uint32_t>(el, soup);
@@ -531,8 +534,8 @@ class AsciiBody {
     int list = el.find("vertex_indices");
     if (list < 0) list = el.find("vertex_index");
     const auto reserve = static_cast<std::size_t>(std::min(el.count, fitting_records(el) / 3));
-    soup.face_start.reserve(soup.face_start.size() + reserve);
-    soup.corners.reserve(soup.corners.size() + 3 * reserve);
+    reserve_large(soup.face_start, soup.face_start.size() + reserve);
+    reserve_large(soup.corners, soup.corners.size() + 3 * reserve);
     std::vector<std::uint32_t> ids(16);
     for (std::uint64_t f = 0; f < el.count; ++f) {
       for (std::size_t k = 0; k < el.properties.size(); ++k) {

@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -202,8 +203,11 @@ void generate_face_only(const PreparedMesh& prepared, const SourceGenerationOpti
     SourceStatistics stats;
   };
   std::vector<Chunk> parts(chunks);
+  // One worker per thread: its scratch marks span the whole mesh, too costly to build per chunk.
+  tbb::enumerable_thread_specific<FaceWorker> workers(
+      [&] { return FaceWorker(prepared, options); });
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1), [&](const auto& range) {
-    FaceWorker worker(prepared, options);
+    FaceWorker& worker = workers.local();
     for (std::size_t c = range.begin(); c != range.end(); ++c) {
       Chunk& part = parts[c];
       for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
