@@ -234,12 +234,7 @@ std::string write_obj(const PolygonSoup& soup) {
   out += "# acsmesh\n";
   for (const Eigen::Vector3d& p : soup.points) {
     out += "v ";
-    append_double(out, p.x());
-    out += ' ';
-    append_double(out, p.y());
-    out += ' ';
-    append_double(out, p.z());
-    out += '\n';
+    append_xyz_line(out, p);
   }
   for (std::size_t f = 0; f < soup.num_faces(); ++f) {
     out += 'f';

@@ -240,21 +240,9 @@ std::string write_off(const PolygonSoup& soup) {
   append_uint(out, soup.num_faces());
   out += " 0\n";
   for (const Eigen::Vector3d& p : soup.points) {
-    append_double(out, p.x());
-    out += ' ';
-    append_double(out, p.y());
-    out += ' ';
-    append_double(out, p.z());
-    out += '\n';
+    append_xyz_line(out, p);
   }
-  for (std::size_t f = 0; f < soup.num_faces(); ++f) {
-    append_uint(out, soup.degree(f));
-    for (std::uint32_t v : soup.face(f)) {
-      out += ' ';
-      append_uint(out, v);
-    }
-    out += '\n';
-  }
+  for (std::size_t f = 0; f < soup.num_faces(); ++f) append_counted_face_line(out, soup.face(f));
   return out;
 }
 

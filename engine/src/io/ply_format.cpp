@@ -1,19 +1,20 @@
 #include "io/ply_format.hpp"
 
-#include "mesh/memory_advice.hpp"
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "acsmesh/input_error.hpp"
 #include "io/byte_reader.hpp"
 #include "io/ply_header.hpp"
+#include "io/soup_builder.hpp"
 #include "io/text_scanner.hpp"
+#include "mesh/memory_advice.hpp"
 
 namespace acsmesh::io {
 
@@ -24,58 +25,44 @@ using Kind = InputError::Kind;
 // ---------------------------------------------------------------------------------------------
 // Shared pieces
 
-// Reads a value of a runtime type as double; the switch is per value but there is no virtual
-// call, and the common float/double layouts take templated loops instead.
-template <bool kBig>
-double load_as_double(const char* p, PlyType t) {
-  switch (t) {
-    case PlyType::kInt8:
-      return load<std::int8_t, kBig>(p);
-    case PlyType::kUint8:
-      return load<std::uint8_t, kBig>(p);
-    case PlyType::kInt16:
-      return load<std::int16_t, kBig>(p);
-    case PlyType::kUint16:
-      return load<std::uint16_t, kBig>(p);
-    case PlyType::kInt32:
-      return load<std::int32_t, kBig>(p);
-    case PlyType::kUint32:
-      return load<std::uint32_t, kBig>(p);
-    case PlyType::kFloat32:
-      return load<float, kBig>(p);
-    case PlyType::kFloat64:
-      return load<double, kBig>(p);
-  }
-  return 0.0;
-}
-
 // Converts without UB: NaN and out-of-range values become -1, which every caller rejects.
 inline std::int64_t float_to_int(double v) {
   return v >= -9.0e18 && v <= 9.0e18 ? static_cast<std::int64_t>(v) : -1;
 }
 
-// Reads an integer of a runtime integer type (floats are rejected by the header parser).
+// Reads a value of a runtime type as R; the switch is per value but there is no virtual call,
+// and the common float/double layouts take templated loops instead. Floats read as integers
+// go through float_to_int (the header parser rejects float index types anyway).
+template <typename R, bool kBig>
+R load_as(const char* p, PlyType t) {
+  auto convert = [](auto v) -> R {
+    if constexpr (std::is_integral_v<R> && std::is_floating_point_v<decltype(v)>) {
+      return float_to_int(v);
+    } else {
+      return static_cast<R>(v);
+    }
+  };
+  switch (t) {
+    case PlyType::kInt8: return convert(load<std::int8_t, kBig>(p));
+    case PlyType::kUint8: return convert(load<std::uint8_t, kBig>(p));
+    case PlyType::kInt16: return convert(load<std::int16_t, kBig>(p));
+    case PlyType::kUint16: return convert(load<std::uint16_t, kBig>(p));
+    case PlyType::kInt32: return convert(load<std::int32_t, kBig>(p));
+    case PlyType::kUint32: return convert(load<std::uint32_t, kBig>(p));
+    case PlyType::kFloat32: return convert(load<float, kBig>(p));
+    case PlyType::kFloat64: return convert(load<double, kBig>(p));
+  }
+  return R{};
+}
+
+template <bool kBig>
+double load_as_double(const char* p, PlyType t) {
+  return load_as<double, kBig>(p, t);
+}
+
 template <bool kBig>
 std::int64_t load_as_int(const char* p, PlyType t) {
-  switch (t) {
-    case PlyType::kInt8:
-      return load<std::int8_t, kBig>(p);
-    case PlyType::kUint8:
-      return load<std::uint8_t, kBig>(p);
-    case PlyType::kInt16:
-      return load<std::int16_t, kBig>(p);
-    case PlyType::kUint16:
-      return load<std::uint16_t, kBig>(p);
-    case PlyType::kInt32:
-      return load<std::int32_t, kBig>(p);
-    case PlyType::kUint32:
-      return load<std::uint32_t, kBig>(p);
-    case PlyType::kFloat32:
-      return float_to_int(load<float, kBig>(p));
-    case PlyType::kFloat64:
-      return float_to_int(load<double, kBig>(p));
-  }
-  return 0;
+  return load_as<std::int64_t, kBig>(p, t);
 }
 
 const char* axis_name(int axis) {
@@ -594,21 +581,6 @@ class AsciiBody {
   std::uint64_t num_vertices_;
 };
 
-// ---------------------------------------------------------------------------------------------
-// Writer helpers
-
-void append_double(std::string& out, double v) {
-  char buf[32];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof(buf), v);  // shortest round-trip form
-  out.append(buf, end);
-}
-
-void append_uint(std::string& out, std::uint64_t v) {
-  char buf[24];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof(buf), v);
-  out.append(buf, end);
-}
-
 }  // namespace
 
 PolygonSoup read_ply(std::string_view bytes, std::string_view source, const ReadLimits& limits) {
@@ -687,21 +659,9 @@ std::string write_ply(const PolygonSoup& soup, bool binary) {
 
   if (!binary) {
     for (const Eigen::Vector3d& p : soup.points) {
-      append_double(out, p.x());
-      out += ' ';
-      append_double(out, p.y());
-      out += ' ';
-      append_double(out, p.z());
-      out += '\n';
+      append_xyz_line(out, p);
     }
-    for (std::size_t f = 0; f < nf; ++f) {
-      append_uint(out, soup.degree(f));
-      for (std::uint32_t id : soup.face(f)) {
-        out += ' ';
-        append_uint(out, id);
-      }
-      out += '\n';
-    }
+    for (std::size_t f = 0; f < nf; ++f) append_counted_face_line(out, soup.face(f));
     return out;
   }
 

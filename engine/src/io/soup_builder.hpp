@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -60,6 +61,26 @@ inline void append_uint(std::string& out, std::uint64_t v) {
   char buf[24];
   auto res = std::to_chars(buf, buf + sizeof(buf), v);
   out.append(buf, res.ptr);
+}
+
+// Appends "x y z\n" with exact round-trip digits (OBJ writes its "v " before it).
+inline void append_xyz_line(std::string& out, const Eigen::Vector3d& p) {
+  append_double(out, p.x());
+  out += ' ';
+  append_double(out, p.y());
+  out += ' ';
+  append_double(out, p.z());
+  out += '\n';
+}
+
+// Appends "n i0 i1 ... \n", the face line of OFF and ASCII PLY.
+inline void append_counted_face_line(std::string& out, std::span<const std::uint32_t> face) {
+  append_uint(out, face.size());
+  for (std::uint32_t v : face) {
+    out += ' ';
+    append_uint(out, v);
+  }
+  out += '\n';
 }
 
 }  // namespace acsmesh::io
