@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <string>
 
-#include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
+#include <CLI/CLI.hpp>
 
 #include "acsmesh/mesh_io.hpp"
 #include "acsmesh/prepared_mesh.hpp"
@@ -28,23 +28,24 @@ int main(int argc, char** argv) {
         acsmesh::SourceGenerationOptions::for_diagonal(prepared.diagonal);
     o.threads = t;
     acsmesh::GeneratedSources g = acsmesh::generate_mesh_sources(prepared, o);
-    std::printf("mode 0, %d thread(s): %.3f s, %.0f faces/s, %.0f faces/s/core, accepted %.2f %%, "
-                "%zu face + %zu contour sources\n",
-                t, g.stats.seconds, faces / g.stats.seconds, faces / g.stats.seconds / t,
-                100.0 * static_cast<double>(g.stats.accepted_fits) /
-                    static_cast<double>(g.stats.fits),
-                g.stats.face_sources, g.stats.contour_sources);
+    std::printf(
+        "mode 0, %d thread(s): %.3f s, %.0f faces/s, %.0f faces/s/core, accepted %.2f %%, "
+        "%zu face + %zu contour sources\n",
+        t, g.stats.seconds, faces / g.stats.seconds, faces / g.stats.seconds / t,
+        100.0 * static_cast<double>(g.stats.accepted_fits) / static_cast<double>(g.stats.fits),
+        g.stats.face_sources, g.stats.contour_sources);
   }
   for (auto mode : {acsmesh::ReuseMode::kFirstRing, acsmesh::ReuseMode::kTwoRings}) {
     acsmesh::SourceGenerationOptions o =
         acsmesh::SourceGenerationOptions::for_diagonal(prepared.diagonal);
     o.reuse = mode;
     acsmesh::GeneratedSources g = acsmesh::generate_mesh_sources(prepared, o);
-    std::printf("mode %s (1 thread, with checks): %.3f s, %zu fits for %zu face sources "
-                "(%.2fx fewer), %zu refused\n",
-                acsmesh::to_string(mode), g.stats.seconds, g.stats.fits, g.stats.face_sources,
-                static_cast<double>(g.stats.face_sources) / static_cast<double>(g.stats.fits),
-                g.stats.reuse_refused);
+    std::printf(
+        "mode %s (1 thread, with checks): %.3f s, %zu fits for %zu face sources "
+        "(%.2fx fewer), %zu refused\n",
+        acsmesh::to_string(mode), g.stats.seconds, g.stats.fits, g.stats.face_sources,
+        static_cast<double>(g.stats.face_sources) / static_cast<double>(g.stats.fits),
+        g.stats.reuse_refused);
   }
   return 0;
 }

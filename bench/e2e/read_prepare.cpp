@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
+#include <CLI/CLI.hpp>
 
 #include "acsmesh/mesh_io.hpp"
 #include "acsmesh/prepared_mesh.hpp"
@@ -44,7 +44,8 @@ std::size_t read_bytes(const std::string& path) {
   std::unique_ptr<char[]> buffer(new char[static_cast<std::size_t>(st.st_size)]);
   std::size_t done = 0;
   while (done < static_cast<std::size_t>(st.st_size)) {
-    const ssize_t got = ::read(fd, buffer.get() + done, static_cast<std::size_t>(st.st_size) - done);
+    const ssize_t got =
+        ::read(fd, buffer.get() + done, static_cast<std::size_t>(st.st_size) - done);
     if (got <= 0) break;
     done += static_cast<std::size_t>(got);
   }
@@ -70,8 +71,8 @@ int main(int argc, char** argv) {
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                             static_cast<std::size_t>(std::max(1, threads)));
 
-  std::printf("%-22s %9s %9s %9s %7s %9s %12s %9s\n", "file", "faces", "bytes_s", "read_s",
-              "ratio", "prep_s", "prep_s/Mface", "peak_MiB");
+  std::printf("%-22s %9s %9s %9s %7s %9s %12s %9s\n", "file", "faces", "bytes_s", "read_s", "ratio",
+              "prep_s", "prep_s/Mface", "peak_MiB");
   for (const std::string& file : files) {
     double best_plain = 1e30, best_read = 1e30, best_prep = 1e30;
     std::size_t faces = 0;

@@ -23,8 +23,7 @@ int run_generate_t1(const GenerateArgs& args) {
   PolygonSoup soup = generate_t1_mesh(args.t1, &stats);
   write_mesh_file(args.output, soup);
   std::printf("T1: %zu vertices, %zu faces (seed %llu) -> %s\n", soup.num_points(),
-              soup.num_faces(), static_cast<unsigned long long>(args.t1.seed),
-              args.output.c_str());
+              soup.num_faces(), static_cast<unsigned long long>(args.t1.seed), args.output.c_str());
   return 0;
 }
 

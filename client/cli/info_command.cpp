@@ -53,8 +53,9 @@ int run_info(const InfoArgs& args) {
 void register_info_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<InfoArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "info", "Print vertices, faces by degree, components, boundary, sharp edges, corners, genus, "
-              "bounding box and what preprocessing fixed");
+      "info",
+      "Print vertices, faces by degree, components, boundary, sharp edges, corners, genus, "
+      "bounding box and what preprocessing fixed");
   cmd->add_option("file", args->file, "Mesh file (OBJ, OFF, PLY, STL or Draco .drc)")
       ->required()
       ->check(CLI::ExistingFile);

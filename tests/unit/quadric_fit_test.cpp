@@ -52,8 +52,7 @@ TEST(QuadricFit, CylinderAxisIsTheFlatDirection) {
 
 TEST(QuadricFit, RejectsAndSaysWhy) {
   std::vector<Eigen::Vector3d> few(5, Eigen::Vector3d::Zero());
-  EXPECT_EQ(QuadricFit::fit(few, {0, 0, 0}, {0, 0, 1}, 1).rejection(),
-            FitRejection::kTooFewPoints);
+  EXPECT_EQ(QuadricFit::fit(few, {0, 0, 0}, {0, 0, 1}, 1).rejection(), FitRejection::kTooFewPoints);
   std::vector<Eigen::Vector3d> line;
   for (int i = 0; i < 10; ++i) line.emplace_back(i, 2 * i, 0);
   EXPECT_EQ(QuadricFit::fit(line, {0, 0, 0}, {0, 0, 1}, 1).rejection(),

@@ -12,8 +12,7 @@
 namespace acsmesh {
 
 // Exact curvatures at the surface point closest to p.
-PrincipalCurvatures analytic_curvatures(const ParametricSurface& surface,
-                                        const Eigen::Vector3d& p);
+PrincipalCurvatures analytic_curvatures(const ParametricSurface& surface, const Eigen::Vector3d& p);
 
 // One source per position, placed at the closest surface point; parallel, deterministic.
 std::vector<MetricSource> analytic_sources(const ParametricSurface& surface,

@@ -10,10 +10,10 @@
 namespace acsmesh {
 
 enum class CurveFitResult {
-  kCurved = 0,       // fitted; curvature() and tangent() are valid
-  kStraight,         // all points within the straightness tolerance of a line
-  kTooFewPoints,     // fewer than 3 points
-  kTooFarFromFit,    // a point lies farther from the fitted curve than the tolerance
+  kCurved = 0,     // fitted; curvature() and tangent() are valid
+  kStraight,       // all points within the straightness tolerance of a line
+  kTooFewPoints,   // fewer than 3 points
+  kTooFarFromFit,  // a point lies farther from the fitted curve than the tolerance
 };
 const char* to_string(CurveFitResult result);
 

@@ -23,7 +23,7 @@ struct NeighbourhoodOptions {
 
 struct FaceNeighbourhood {
   std::vector<Eigen::Vector3d> points;
-  std::vector<int> faces;  // faces reached, ring by ring (the face itself first)
+  std::vector<int> faces;       // faces reached, ring by ring (the face itself first)
   std::vector<int> ring_start;  // faces[ring_start[k] ..) are ring k; ring_start.back() = end
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // centroid of the face's vertices
   int layers_used = 0;

@@ -12,7 +12,6 @@ namespace acsmesh {
 // edges_each_side feature edges beyond each end, stopping at corners and where the feature
 // line branches or closes on itself.
 std::vector<OpenMesh::VertexHandle> feature_chain(const PreparedMesh& prepared,
-                                                  OpenMesh::EdgeHandle edge,
-                                                  int edges_each_side);
+                                                  OpenMesh::EdgeHandle edge, int edges_each_side);
 
 }  // namespace acsmesh

@@ -11,15 +11,15 @@ namespace acsmesh {
 class InputError : public std::runtime_error {
  public:
   enum class Kind {
-    kMalformed,        // a token or structure that does not parse
-    kIndexOutOfRange,  // a face refers to a vertex that does not exist
-    kNonFinite,        // NaN or Inf where a finite number is required
-    kTruncated,        // the data ends before what its header declares
-    kDegenerate,       // e.g. a face with fewer than 3 distinct vertices
-    kUnknownFormat,    // the bytes are no format we read
-    kTooLarge,         // a declared or actual size beyond the configured limits
-    kInvalidParameter, // a parameter outside its valid range
-    kIo,               // the file could not be opened, read or written
+    kMalformed,         // a token or structure that does not parse
+    kIndexOutOfRange,   // a face refers to a vertex that does not exist
+    kNonFinite,         // NaN or Inf where a finite number is required
+    kTruncated,         // the data ends before what its header declares
+    kDegenerate,        // e.g. a face with fewer than 3 distinct vertices
+    kUnknownFormat,     // the bytes are no format we read
+    kTooLarge,          // a declared or actual size beyond the configured limits
+    kInvalidParameter,  // a parameter outside its valid range
+    kIo,                // the file could not be opened, read or written
   };
 
   InputError(Kind kind, std::string source, std::string location, std::string detail)

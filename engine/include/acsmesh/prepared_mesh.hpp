@@ -30,15 +30,15 @@ struct PrepReport {
   std::size_t repeated_corners_dropped = 0;  // from the reader
   std::size_t vertices_merged = 0;           // duplicate points merged within the tolerance
   std::size_t unreferenced_vertices_removed = 0;
-  std::size_t degenerate_faces_removed = 0;  // < 3 distinct vertices or zero area
-  std::size_t duplicate_faces_removed = 0;   // same vertex set as an earlier face
-  std::size_t faces_flipped = 0;             // re-oriented for consistency or outwardness
-  std::size_t non_manifold_edges = 0;        // edges with > 2 faces (kept, cut into boundary)
+  std::size_t degenerate_faces_removed = 0;     // < 3 distinct vertices or zero area
+  std::size_t duplicate_faces_removed = 0;      // same vertex set as an earlier face
+  std::size_t faces_flipped = 0;                // re-oriented for consistency or outwardness
+  std::size_t non_manifold_edges = 0;           // edges with > 2 faces (kept, cut into boundary)
   std::size_t non_manifold_vertices_split = 0;  // extra vertex copies made to hold the input
-  std::size_t orientation_cuts = 0;          // edges cut where no consistent orientation exists
-  std::size_t sharp_candidates = 0;          // dihedral test hits before chain filtering
+  std::size_t orientation_cuts = 0;             // edges cut where no consistent orientation exists
+  std::size_t sharp_candidates = 0;             // dihedral test hits before chain filtering
   std::size_t sharp_isolated_dropped = 0;
-  std::size_t sharp_completed = 0;           // edges added to close chains
+  std::size_t sharp_completed = 0;  // edges added to close chains
   double seconds = 0.0;
 };
 

@@ -36,7 +36,7 @@ struct SourceGenerationOptions {
   double reuse_normal_cos = 0.999;  // fit normal vs the neighbour's face normal (~2.6°)
   bool contour_sources = true;
   int contour_edges_each_side = 2;
-  int threads = 0;  // 0 = every available core; the output does not depend on it
+  int threads = 0;                    // 0 = every available core; the output does not depend on it
   bool keep_face_curvatures = false;  // fill GeneratedSources::face_curvatures (for evaluation)
 
   static SourceGenerationOptions for_diagonal(double d);
@@ -51,9 +51,9 @@ struct SourceStatistics {
   std::size_t accepted_fits = 0;
   std::array<std::size_t, kFitRejectionCount> rejected{};  // by FitRejection (index 0 unused)
   std::size_t face_sources = 0;
-  std::size_t reused = 0;          // faces served by a neighbour's fit
-  std::size_t reuse_refused = 0;   // reuse offers that failed the checks
-  std::size_t contour_edges = 0;   // feature edges examined
+  std::size_t reused = 0;         // faces served by a neighbour's fit
+  std::size_t reuse_refused = 0;  // reuse offers that failed the checks
+  std::size_t contour_edges = 0;  // feature edges examined
   std::size_t contour_sources = 0;
   std::size_t contour_straight = 0;
   std::size_t contour_failed = 0;  // chain too short or no acceptable curve fit

@@ -13,10 +13,14 @@ namespace acsmesh {
 
 const char* to_string(CurveFitResult result) {
   switch (result) {
-    case CurveFitResult::kCurved: return "curved";
-    case CurveFitResult::kStraight: return "straight";
-    case CurveFitResult::kTooFewPoints: return "too_few_points";
-    case CurveFitResult::kTooFarFromFit: return "too_far_from_fit";
+    case CurveFitResult::kCurved:
+      return "curved";
+    case CurveFitResult::kStraight:
+      return "straight";
+    case CurveFitResult::kTooFewPoints:
+      return "too_few_points";
+    case CurveFitResult::kTooFarFromFit:
+      return "too_far_from_fit";
   }
   return "unknown";
 }
@@ -69,7 +73,8 @@ CurveFit CurveFit::fit(std::span<const Eigen::Vector3d> chain, const Eigen::Vect
   }
   // Degree up to 6 (a 270° arc is then within 1 % in curvature), leaving at least one degree
   // of freedom for the residual check.
-  const int degree = std::clamp(static_cast<int>(n >= 4 ? n - 2 : 2), 2, std::clamp(max_degree, 2, 6));
+  const int degree =
+      std::clamp(static_cast<int>(n >= 4 ? n - 2 : 2), 2, std::clamp(max_degree, 2, 6));
   Eigen::MatrixXd vander(static_cast<Eigen::Index>(n), degree + 1);
   Eigen::MatrixXd xyz(static_cast<Eigen::Index>(n), 3);
   for (std::size_t i = 0; i < n; ++i) {

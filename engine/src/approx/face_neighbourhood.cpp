@@ -6,7 +6,9 @@ namespace acsmesh {
 
 namespace {
 
-Eigen::Vector3d to_eigen(const OpenMesh::Vec3d& p) { return {p[0], p[1], p[2]}; }
+Eigen::Vector3d to_eigen(const OpenMesh::Vec3d& p) {
+  return {p[0], p[1], p[2]};
+}
 
 }  // namespace
 

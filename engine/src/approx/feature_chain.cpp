@@ -43,8 +43,7 @@ void walk(const PreparedMesh& prepared, OpenMesh::VertexHandle start, OpenMesh::
 }  // namespace
 
 std::vector<OpenMesh::VertexHandle> feature_chain(const PreparedMesh& prepared,
-                                                  OpenMesh::EdgeHandle edge,
-                                                  int edges_each_side) {
+                                                  OpenMesh::EdgeHandle edge, int edges_each_side) {
   const PolyMesh& mesh = prepared.mesh;
   OpenMesh::HalfedgeHandle h = mesh.halfedge_handle(edge, 0);
   OpenMesh::VertexHandle a = mesh.from_vertex_handle(h), b = mesh.to_vertex_handle(h);

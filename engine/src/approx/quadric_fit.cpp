@@ -4,20 +4,26 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
-#include <Eigen/Cholesky>
 
 namespace acsmesh {
 
 const char* to_string(FitRejection reason) {
   switch (reason) {
-    case FitRejection::kNone: return "accepted";
-    case FitRejection::kTooFewPoints: return "too_few_points";
-    case FitRejection::kFlatPointSet: return "flat_point_set";
-    case FitRejection::kIllConditioned: return "ill_conditioned";
-    case FitRejection::kTooFarFromFit: return "too_far_from_fit";
-    case FitRejection::kNonFinite: return "non_finite";
+    case FitRejection::kNone:
+      return "accepted";
+    case FitRejection::kTooFewPoints:
+      return "too_few_points";
+    case FitRejection::kFlatPointSet:
+      return "flat_point_set";
+    case FitRejection::kIllConditioned:
+      return "ill_conditioned";
+    case FitRejection::kTooFarFromFit:
+      return "too_far_from_fit";
+    case FitRejection::kNonFinite:
+      return "non_finite";
   }
   return "unknown";
 }

@@ -43,14 +43,22 @@ R load_as(const char* p, PlyType t) {
     }
   };
   switch (t) {
-    case PlyType::kInt8: return convert(load<std::int8_t, kBig>(p));
-    case PlyType::kUint8: return convert(load<std::uint8_t, kBig>(p));
-    case PlyType::kInt16: return convert(load<std::int16_t, kBig>(p));
-    case PlyType::kUint16: return convert(load<std::uint16_t, kBig>(p));
-    case PlyType::kInt32: return convert(load<std::int32_t, kBig>(p));
-    case PlyType::kUint32: return convert(load<std::uint32_t, kBig>(p));
-    case PlyType::kFloat32: return convert(load<float, kBig>(p));
-    case PlyType::kFloat64: return convert(load<double, kBig>(p));
+    case PlyType::kInt8:
+      return convert(load<std::int8_t, kBig>(p));
+    case PlyType::kUint8:
+      return convert(load<std::uint8_t, kBig>(p));
+    case PlyType::kInt16:
+      return convert(load<std::int16_t, kBig>(p));
+    case PlyType::kUint16:
+      return convert(load<std::uint16_t, kBig>(p));
+    case PlyType::kInt32:
+      return convert(load<std::int32_t, kBig>(p));
+    case PlyType::kUint32:
+      return convert(load<std::uint32_t, kBig>(p));
+    case PlyType::kFloat32:
+      return convert(load<float, kBig>(p));
+    case PlyType::kFloat64:
+      return convert(load<double, kBig>(p));
   }
   return R{};
 }

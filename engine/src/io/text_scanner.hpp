@@ -105,8 +105,7 @@ class TextScanner {
            std::string(what) + " '" + std::string(tok) + "' is out of the double range");
     }
     if (ec != std::errc() || p != e) {
-      fail(InputError::Kind::kMalformed,
-           "malformed " + std::string(what) + " '" + clip(tok) + "'");
+      fail(InputError::Kind::kMalformed, "malformed " + std::string(what) + " '" + clip(tok) + "'");
     }
     if (!std::isfinite(v)) {
       fail(InputError::Kind::kNonFinite,
@@ -127,8 +126,7 @@ class TextScanner {
       fail(InputError::Kind::kTooLarge, std::string(what) + " '" + clip(tok) + "' is too large");
     }
     if (ec != std::errc() || p != e) {
-      fail(InputError::Kind::kMalformed,
-           "malformed " + std::string(what) + " '" + clip(tok) + "'");
+      fail(InputError::Kind::kMalformed, "malformed " + std::string(what) + " '" + clip(tok) + "'");
     }
     return v;
   }

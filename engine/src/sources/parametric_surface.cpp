@@ -163,8 +163,9 @@ SurfaceParameter ParametricSurface::closest_parameter(const Eigen::Vector3d& p) 
     double scale = 1.0;
     bool improved = false;
     for (int k = 0; k < 30; ++k, scale *= 0.5) {
-      SurfaceParameter trial{wrap_or_clamp(best.u + scale * step(0), u_min(), u_max(), u_periodic()),
-                             wrap_or_clamp(best.v + scale * step(1), v_min(), v_max(), v_periodic())};
+      SurfaceParameter trial{
+          wrap_or_clamp(best.u + scale * step(0), u_min(), u_max(), u_periodic()),
+          wrap_or_clamp(best.v + scale * step(1), v_min(), v_max(), v_periodic())};
       if ((point(trial.u, trial.v) - p).squaredNorm() <= current) {
         best = trial;
         improved = true;

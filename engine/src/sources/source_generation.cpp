@@ -5,11 +5,11 @@
 #include <cmath>
 #include <string>
 
-#include <Eigen/Geometry>
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <Eigen/Geometry>
 
 #include "acsmesh/curve_fit.hpp"
 #include "acsmesh/feature_chain.hpp"
@@ -19,9 +19,12 @@ namespace acsmesh {
 
 const char* to_string(ReuseMode mode) {
   switch (mode) {
-    case ReuseMode::kFaceOnly: return "0";
-    case ReuseMode::kFirstRing: return "01";
-    case ReuseMode::kTwoRings: return "012";
+    case ReuseMode::kFaceOnly:
+      return "0";
+    case ReuseMode::kFirstRing:
+      return "01";
+    case ReuseMode::kTwoRings:
+      return "012";
   }
   return "?";
 }
@@ -44,7 +47,8 @@ void validate(const SourceGenerationOptions& o) {
   auto bad = [](const char* name, const std::string& why) {
     throw InputError(InputError::Kind::kInvalidParameter, "sources", name, why);
   };
-  if (o.neighbourhood.layers < 0 || o.neighbourhood.layers > 16) bad("layers", "must be in [0, 16]");
+  if (o.neighbourhood.layers < 0 || o.neighbourhood.layers > 16)
+    bad("layers", "must be in [0, 16]");
   if (o.neighbourhood.min_points < 6 || o.neighbourhood.min_points > 10000)
     bad("min_points", "must be in [6, 10000] (a quadric has 6 coefficients)");
   if (o.neighbourhood.max_layers < o.neighbourhood.layers || o.neighbourhood.max_layers > 32)
@@ -59,7 +63,9 @@ void validate(const SourceGenerationOptions& o) {
 
 namespace {
 
-Eigen::Vector3d to_eigen(const OpenMesh::Vec3d& p) { return {p[0], p[1], p[2]}; }
+Eigen::Vector3d to_eigen(const OpenMesh::Vec3d& p) {
+  return {p[0], p[1], p[2]};
+}
 
 // Per-thread worker: fits, curvature sources and contour sources for single faces.
 class FaceWorker {
@@ -116,9 +122,8 @@ class FaceWorker {
       const Eigen::Vector3d p1 = to_eigen(mesh.point(mesh.to_vertex_handle(h)));
       // Straight enough when the sagitta stays below that of a curve whose size γc/κ would
       // reach h_max: such a contour cannot refine the metric.
-      const double straight =
-          std::max(1e-9 * length, options_.sizing.gamma_c / options_.sizing.h_max * length *
-                                      length / 8.0);
+      const double straight = std::max(
+          1e-9 * length, options_.sizing.gamma_c / options_.sizing.h_max * length * length / 8.0);
       // The paper projects the chain onto the face's quadric, which removes noise. On exact
       // (CAD) data the projection only adds the quadric's own model error (16 % in curvature on
       // a 20-gon rim), so a chain that already is a smooth curve to 2e-4 of its length is
@@ -222,7 +227,8 @@ void generate_face_only(const PreparedMesh& prepared, const SourceGenerationOpti
         part.faces.push_back(src);
         ++part.stats.face_sources;
         if (options.keep_face_curvatures) result.face_curvatures[i] = fc;
-        if (options.contour_sources) worker.contour_sources(q, tolerance, f, part.contours, part.stats);
+        if (options.contour_sources)
+          worker.contour_sources(q, tolerance, f, part.contours, part.stats);
       }
     }
   });
