@@ -1,0 +1,38 @@
+#pragma once
+// Internal algorithms on OctreeData, one file each: INT insertion, AVE build, gradation.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "acsmesh/metric_source.hpp"
+#include "octree_data.hpp"
+
+namespace acsmesh::acs {
+
+struct SmoothResult {
+  std::size_t touched = 0;  // distinct nodes popped
+  std::size_t changed = 0;  // distinct nodes whose value the smoothing changed
+};
+
+// Heap-ordered (smallest size first) gradation smoothing over node edges. seeds: the nodes to
+// start from; all nodes when all is true.
+SmoothResult smooth_gradation(OctreeData& d, std::span<const std::int32_t> seeds, bool all);
+
+struct InsertResult {
+  std::size_t splits = 0;
+};
+
+// INT insertion of one (validated) source: refine while it would change the field noticeably,
+// then intersect it into the final leaf's real nodes. Changed and created nodes are appended
+// to touched (possibly with repeats).
+InsertResult insert_source_int(OctreeData& d, const MetricSource& s,
+                               std::vector<std::int32_t>& touched);
+
+// AVE build from (validated) sources on a reset structure, without the final smoothing.
+std::size_t build_ave(OctreeData& d, std::span<const MetricSource> sources);
+
+// The source's metric clamped to the parameters' [h_min, h_max].
+Metric clamped_source_metric(const OctreeData& d, const MetricSource& s);
+
+}  // namespace acsmesh::acs

@@ -1,0 +1,109 @@
+#pragma once
+// Internal data of OctreeControlSpace. Lattice: the finest level (depth 15 below a root cell)
+// has integer coordinates per axis in [0, roots·2^15] (21 bits), so a node key packs x, y, z
+// into 63 bits. Cells (inner and leaves) live in one vector; the first roots.prod() entries
+// are the root cells in x-fastest order.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <unordered_map>
+#include <vector>
+
+#include "acsmesh/control_space.hpp"
+
+namespace acsmesh::acs {
+
+constexpr int kMaxLevels = 15;
+constexpr int kLatticeBits = 21;
+constexpr int kMaxRootsPerAxis = 32;
+
+using Lattice = std::array<std::uint32_t, 3>;
+
+inline std::uint64_t pack_key(std::uint32_t x, std::uint32_t y, std::uint32_t z) {
+  return std::uint64_t{x} | (std::uint64_t{y} << kLatticeBits) |
+         (std::uint64_t{z} << (2 * kLatticeBits));
+}
+inline Lattice unpack_key(std::uint64_t k) {
+  constexpr std::uint64_t m = (std::uint64_t{1} << kLatticeBits) - 1;
+  return {static_cast<std::uint32_t>(k & m), static_cast<std::uint32_t>((k >> kLatticeBits) & m),
+          static_cast<std::uint32_t>((k >> (2 * kLatticeBits)) & m)};
+}
+
+struct Cell {
+  Lattice origin{};                // lattice coordinates of the min corner
+  std::int32_t first_child = -1;   // -1 for a leaf; children are 8 consecutive cells
+  std::int32_t sub = -1;           // leaf with real nodes at child positions: index in subdiv
+  std::uint8_t level = 0;          // 0 = root cell
+  std::array<std::int32_t, 8> corner{};  // node index; bit 0 = +x, bit 1 = +y, bit 2 = +z
+};
+
+// The 27 points of a leaf's virtual subdivision, index a + 3b + 9c (a, b, c in 0..2); -1 where
+// the point is no real node (its value is then derived from the leaf's corners).
+using Subdivision = std::array<std::int32_t, 27>;
+
+struct OctreeData {
+  ControlSpaceParameters params;
+  Eigen::AlignedBox3d box;
+  std::array<int, 3> roots{1, 1, 1};
+  Lattice extent{};                 // roots[i] << kMaxLevels
+  Eigen::Vector3d unit;             // physical length of one lattice step per axis
+  std::vector<Cell> cells;
+  std::vector<Subdivision> subdiv;
+  std::vector<Eigen::Matrix3d> t;   // node length forms
+  std::vector<std::uint64_t> key;   // node lattice keys
+  std::vector<double> hmin, hmax;   // cached extreme sizes of each node (gradation filter)
+  std::unordered_map<std::uint64_t, std::int32_t> index;  // key -> node
+
+  // Sets up the root grid over box (already inflated) filled with isotropic params.h_max.
+  void init(const Eigen::AlignedBox3d& inflated_box, const ControlSpaceParameters& p);
+  // Removes all refinement and resets every node to the maximum metric.
+  void reset() { init(box, params); }
+
+  static std::uint32_t cell_size(int level) { return std::uint32_t{1} << (kMaxLevels - level); }
+  bool is_leaf(std::int32_t c) const { return cells[c].first_child < 0; }
+
+  // Leaf containing the lattice unit cube with min corner (x, y, z) (each < extent).
+  std::int32_t locate(std::uint32_t x, std::uint32_t y, std::uint32_t z) const;
+  // Lattice coordinates (continuous, clamped into the box) of a physical point.
+  Eigen::Vector3d to_lattice(const Eigen::Vector3d& p) const;
+  // Leaf containing a continuous lattice point g (clamped to the extent).
+  std::int32_t locate(const Eigen::Vector3d& g) const;
+  Eigen::Vector3d position(std::uint64_t k) const;
+  Eigen::Vector3d position(std::int32_t node) const { return position(key[node]); }
+
+  // Node index at lattice point, -1 if none.
+  std::int32_t node_at(std::uint32_t x, std::uint32_t y, std::uint32_t z) const;
+  std::int32_t add_node(std::uint64_t k, const Eigen::Matrix3d& value);
+  void set_node(std::int32_t n, const Eigen::Matrix3d& value);
+
+  // Length form at continuous lattice point g in leaf (linear on T, continuous across levels).
+  Eigen::Matrix3d value_in_leaf(std::int32_t leaf, const Eigen::Vector3d& g) const;
+  // The 8 node values and trilinear weights used at g in leaf (for log-Euclidean queries).
+  void stencil_in_leaf(std::int32_t leaf, const Eigen::Vector3d& g,
+                       std::array<Eigen::Matrix3d, 8>& values,
+                       std::array<double, 8>& weights) const;
+
+  // Splits a leaf (after splitting coarser touching leaves first, recursively, for 2:1
+  // balance). New nodes take the field's value, so a split never changes the field. on_split
+  // is called for every cell split, after its children exist; new nodes are appended to
+  // created when given. Returns the number of cells split.
+  std::size_t split(std::int32_t leaf, std::vector<std::int32_t>* created,
+                    const std::function<void(std::int32_t)>* on_split);
+  // Recomputes the subdivision table of a leaf from the node map.
+  void refresh_subdivision(std::int32_t leaf);
+
+  // Up to 6 nodes joined to node n by a leaf edge (nearest along ±x, ±y, ±z), into out;
+  // returns the count.
+  int neighbours(std::int32_t n, std::array<std::int32_t, 6>& out) const;
+
+  // Leaf touching cell c in direction d (each in -1..1), or -1 outside the lattice.
+  std::int32_t neighbour_leaf(std::int32_t c, int dx, int dy, int dz) const;
+
+  std::size_t bytes() const;
+};
+
+}  // namespace acsmesh::acs

@@ -1,0 +1,60 @@
+// INT insertion (paper §4.2, method 1): a source is sifted down to its leaf; the leaf is split
+// while the source would change the field noticeably (δ_T(c, c ∩ s) > split_delta) and the
+// leaf is long in the source's metric (side > split_length); then the source is intersected
+// into the final leaf's real nodes. Unlike the authors' code, small-δ sources are intersected
+// too, so the field at a source always satisfies it (the update API relies on it).
+
+#include <cmath>
+
+#include "acsmesh/metric_clamp.hpp"
+#include "acsmesh/metric_intersection.hpp"
+#include "acsmesh/metric_nonconformity.hpp"
+#include "octree_algorithms.hpp"
+
+namespace acsmesh::acs {
+
+Metric clamped_source_metric(const OctreeData& d, const MetricSource& s) {
+  return clamp_sizes(s.metric, d.params.h_min, d.params.h_max);
+}
+
+InsertResult insert_source_int(OctreeData& d, const MetricSource& s,
+                               std::vector<std::int32_t>& touched) {
+  InsertResult r;
+  const Metric ms = clamped_source_metric(d, s);
+  const Eigen::Matrix3d tinv = ms.inverse_length_form();
+  const Eigen::Vector3d g = d.to_lattice(s.position);
+  std::int32_t leaf = d.locate(g);
+  while (d.cells[leaf].level < d.params.max_depth) {
+    const double size = OctreeData::cell_size(d.cells[leaf].level);
+    double side = 0.0;
+    for (int k = 0; k < 3; ++k) side = std::max(side, tinv.col(k).norm() * size * d.unit(k));
+    if (side <= d.params.split_length) break;
+    const Metric c = Metric::from_length_form(d.value_in_leaf(leaf, g));
+    if (nonconformity_length_form(c, intersect(c, ms)) <= d.params.split_delta) break;
+    r.splits += d.split(leaf, &touched, nullptr);
+    leaf = d.locate(g);
+  }
+  // The real nodes of the final leaf: its corners and, in a leaf next to finer ones, the real
+  // nodes at its child positions (they take part in interpolation at the source too).
+  std::array<std::int32_t, 27> nodes;
+  int count = 0;
+  const Cell& c = d.cells[leaf];
+  if (c.sub >= 0) {
+    for (std::int32_t n : d.subdiv[c.sub]) {
+      if (n >= 0) nodes[count++] = n;
+    }
+  } else {
+    for (std::int32_t n : c.corner) nodes[count++] = n;
+  }
+  for (int i = 0; i < count; ++i) {
+    const std::int32_t n = nodes[i];
+    const Metric m = intersect(Metric::from_length_form(d.t[n]), ms);
+    if ((m.length_form() - d.t[n]).norm() > 1e-15 * d.t[n].norm()) {
+      d.set_node(n, m.length_form());
+      touched.push_back(n);
+    }
+  }
+  return r;
+}
+
+}  // namespace acsmesh::acs
