@@ -56,9 +56,14 @@ class OctreeControlSpace final : public ControlSpace {
   // Root cells per axis (each in [1, 32]).
   std::array<int, 3> root_grid() const;
 
-  // Every pair of node indices joined by a leaf edge (a coarse edge with a real midpoint counts
-  // as its two halves): the edges gradation smoothing bounds.
-  std::vector<std::array<std::int64_t, 2>> node_edges() const;
+  // Two nodes joined by a leaf edge and the ratio gradation smoothing bounds it to.
+  struct NodeEdge {
+    std::int64_t a, b;
+    double beta;
+  };
+  // Every pair of nodes joined by a leaf edge (a coarse edge with a real midpoint counts as its
+  // two halves): the edges gradation smoothing bounds.
+  std::vector<NodeEdge> node_edges() const;
   // True when every leaf differs by at most one level from every leaf it touches.
   bool is_balanced() const;
 

@@ -19,9 +19,26 @@ namespace {
 constexpr double kChangeTolerance = 1e-9;
 }  // namespace
 
-SmoothResult smooth_gradation(OctreeData& d, std::span<const std::int32_t> seeds, bool all) {
+std::vector<std::uint8_t> hanging_flags(const OctreeData& d) {
+  std::vector<std::uint8_t> f(d.t.size(), 0);
+  if (d.params.gradation != GradationMode::kSegments) return f;
+  for (const Cell& c : d.cells) {
+    if (c.first_child >= 0 || c.sub < 0) continue;
+    for (std::int32_t n : d.subdiv[c.sub]) {
+      if (n >= 0) f[n] = 1;
+    }
+  }
+  return f;
+}
+
+double edge_ratio(const OctreeData& d, const std::vector<std::uint8_t>& flags, std::int32_t a,
+                  std::int32_t b) {
   const double beta = edge_gradation_ratio(d.params);
-  const double log_beta = std::log(beta);
+  return flags[a] && flags[b] ? std::sqrt(beta) : beta;
+}
+
+SmoothResult smooth_gradation(OctreeData& d, std::span<const std::int32_t> seeds, bool all) {
+  const std::vector<std::uint8_t> flags = hanging_flags(d);
   using Entry = std::pair<double, std::int32_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
   const std::size_t n = d.t.size();
@@ -52,8 +69,9 @@ SmoothResult smooth_gradation(OctreeData& d, std::span<const std::int32_t> seeds
       const Eigen::Vector3d xb = d.position(b);
       // Cheap exit: grown(a) has every size >= hmin_a·(1 + ℓ·ln β) with ℓ >= |e|/hmax_a, so
       // if b is no coarser than that in any direction it cannot change.
+      const double beta = edge_ratio(d, flags, a, b);
       const double len = (xb - xa).norm();
-      if (d.hmax[b] <= d.hmin[a] * (1.0 + len / d.hmax[a] * log_beta)) continue;
+      if (d.hmax[b] <= d.hmin[a] * (1.0 + len / d.hmax[a] * std::log(beta))) continue;
       const Metric mb = Metric::from_length_form(d.t[b]);
       const Metric nb = bound_by_gradation(xa, ma, xb, mb, beta);
       const Eigen::Matrix3d& tb = nb.length_form();

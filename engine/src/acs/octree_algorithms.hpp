@@ -15,6 +15,14 @@ struct SmoothResult {
   std::size_t changed = 0;  // distinct nodes whose value the smoothing changed
 };
 
+// Per node: 1 when the node is one of the 27 real points of a leaf interpolated through its
+// virtual subdivision. Edges between two such nodes get the stricter ratio, because derived
+// points there can differ from real neighbours by twice the edge slope (docs, "gradation").
+std::vector<std::uint8_t> hanging_flags(const OctreeData& d);
+// Ratio applied to the edge between nodes a and b (flags from hanging_flags).
+double edge_ratio(const OctreeData& d, const std::vector<std::uint8_t>& flags, std::int32_t a,
+                  std::int32_t b);
+
 // Heap-ordered (smallest size first) gradation smoothing over node edges. seeds: the nodes to
 // start from; all nodes when all is true.
 SmoothResult smooth_gradation(OctreeData& d, std::span<const std::int32_t> seeds, bool all);

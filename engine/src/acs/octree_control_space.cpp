@@ -120,7 +120,7 @@ const ControlSpaceParameters& OctreeControlSpace::parameters() const { return d_
 const Eigen::AlignedBox3d& OctreeControlSpace::box() const { return d_->box; }
 std::array<int, 3> OctreeControlSpace::root_grid() const { return d_->roots; }
 
-std::vector<std::array<std::int64_t, 2>> OctreeControlSpace::node_edges() const {
+std::vector<OctreeControlSpace::NodeEdge> OctreeControlSpace::node_edges() const {
   const acs::OctreeData& d = *d_;
   std::vector<std::array<std::int64_t, 2>> e;
   auto add = [&](std::int64_t a, std::int64_t b) {
@@ -150,23 +150,17 @@ std::vector<std::array<std::int64_t, 2>> OctreeControlSpace::node_edges() const 
   }
   std::sort(e.begin(), e.end());
   e.erase(std::unique(e.begin(), e.end()), e.end());
-  return e;
+  const std::vector<std::uint8_t> flags = acs::hanging_flags(d);
+  std::vector<NodeEdge> out;
+  out.reserve(e.size());
+  for (const auto& p : e) {
+    out.push_back({p[0], p[1],
+                   acs::edge_ratio(d, flags, static_cast<std::int32_t>(p[0]),
+                                   static_cast<std::int32_t>(p[1]))});
+  }
+  return out;
 }
 
-bool OctreeControlSpace::is_balanced() const {
-  const acs::OctreeData& d = *d_;
-  for (std::size_t c = 0; c < d.cells.size(); ++c) {
-    if (d.cells[c].first_child >= 0) continue;
-    for (int dz = -1; dz <= 1; ++dz) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          const std::int32_t nb = d.neighbour_leaf(static_cast<std::int32_t>(c), dx, dy, dz);
-          if (nb >= 0 && d.cells[nb].level + 1 < d.cells[c].level) return false;
-        }
-      }
-    }
-  }
-  return true;
-}
+bool OctreeControlSpace::is_balanced() const { return d_->balanced(); }
 
 }  // namespace acsmesh

@@ -58,8 +58,10 @@ struct OctreeData {
   std::vector<double> hmin, hmax;   // cached extreme sizes of each node (gradation filter)
   std::unordered_map<std::uint64_t, std::int32_t> index;  // key -> node
 
-  // Sets up the root grid over box (already inflated) filled with isotropic params.h_max.
-  void init(const Eigen::AlignedBox3d& inflated_box, const ControlSpaceParameters& p);
+  // Sets up the root grid over box (already inflated) filled with isotropic params.h_max; the
+  // grid follows the box aspect unless given (the loader restores the stored one).
+  void init(const Eigen::AlignedBox3d& inflated_box, const ControlSpaceParameters& p,
+            const std::array<int, 3>* grid = nullptr);
   // Removes all refinement and resets every node to the maximum metric.
   void reset() { init(box, params); }
 
@@ -93,6 +95,10 @@ struct OctreeData {
   // created when given. Returns the number of cells split.
   std::size_t split(std::int32_t leaf, std::vector<std::int32_t>* created,
                     const std::function<void(std::int32_t)>* on_split);
+  // Splits a leaf without balancing or refreshing tables; new nodes get value (the loader).
+  void split_raw(std::int32_t leaf, const Eigen::Matrix3d& value);
+  // True when no leaf touches a leaf more than one level finer.
+  bool balanced() const;
   // Recomputes the subdivision table of a leaf from the node map.
   void refresh_subdivision(std::int32_t leaf);
 

@@ -55,11 +55,12 @@ double weight(int a, int corner_bit) {
 
 }  // namespace
 
-void OctreeData::init(const Eigen::AlignedBox3d& inflated_box, const ControlSpaceParameters& p) {
+void OctreeData::init(const Eigen::AlignedBox3d& inflated_box, const ControlSpaceParameters& p,
+                      const std::array<int, 3>* grid) {
   params = p;
   box = inflated_box;
   const Eigen::Vector3d e = box.sizes();
-  roots = root_grid_for(e, p.root_cells);
+  roots = grid ? *grid : root_grid_for(e, p.root_cells);
   for (int k = 0; k < 3; ++k) {
     extent[k] = static_cast<std::uint32_t>(roots[k]) << kMaxLevels;
     unit(k) = e(k) / extent[k];
@@ -356,6 +357,50 @@ std::size_t OctreeData::split(std::int32_t leaf, std::vector<std::int32_t>* crea
   ++count;
   if (on_split) (*on_split)(leaf);
   return count;
+}
+
+void OctreeData::split_raw(std::int32_t leaf, const Eigen::Matrix3d& value) {
+  const Cell parent = cells[leaf];
+  const std::uint32_t h = cell_size(parent.level) / 2;
+  std::array<std::int32_t, 27> pts;
+  for (int cc = 0; cc < 3; ++cc) {
+    for (int b = 0; b < 3; ++b) {
+      for (int a = 0; a < 3; ++a) {
+        const std::uint32_t x = parent.origin[0] + a * h, y = parent.origin[1] + b * h,
+                            z = parent.origin[2] + cc * h;
+        std::int32_t n = node_at(x, y, z);
+        if (n < 0) n = add_node(pack_key(x, y, z), value);
+        pts[a + 3 * b + 9 * cc] = n;
+      }
+    }
+  }
+  const auto first = static_cast<std::int32_t>(cells.size());
+  for (int o = 0; o < 8; ++o) {
+    Cell ch;
+    const int ox = o & 1, oy = (o >> 1) & 1, oz = (o >> 2) & 1;
+    ch.origin = {parent.origin[0] + ox * h, parent.origin[1] + oy * h, parent.origin[2] + oz * h};
+    ch.level = static_cast<std::uint8_t>(parent.level + 1);
+    for (int j = 0; j < 8; ++j) {
+      ch.corner[j] = pts[(ox + (j & 1)) + 3 * (oy + ((j >> 1) & 1)) + 9 * (oz + ((j >> 2) & 1))];
+    }
+    cells.push_back(ch);
+  }
+  cells[leaf].first_child = first;
+}
+
+bool OctreeData::balanced() const {
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    if (cells[c].first_child >= 0) continue;
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const std::int32_t nb = neighbour_leaf(static_cast<std::int32_t>(c), dx, dy, dz);
+          if (nb >= 0 && cells[nb].level + 1 < cells[c].level) return false;
+        }
+      }
+    }
+  }
+  return true;
 }
 
 int OctreeData::neighbours(std::int32_t n, std::array<std::int32_t, 6>& out) const {

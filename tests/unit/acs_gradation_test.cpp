@@ -1,0 +1,211 @@
+// Gradation smoothing and incremental updates of the octree control space.
+
+#include "acsmesh/octree_control_space.hpp"
+
+#include "acsmesh/metric_gradation.hpp"
+#include "acsmesh/metric_nonconformity.hpp"
+#include "acs_test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <random>
+
+namespace acsmesh {
+namespace {
+
+using testing::sphere_sources;
+using testing::unit_box;
+
+ControlSpaceParameters params() {
+  ControlSpaceParameters p;
+  p.h_max = 0.2;
+  p.h_min = 1e-4;
+  return p;
+}
+
+std::vector<MetricSource> mixed_sources(int count, unsigned seed) {
+  // Sphere sources plus a few strongly anisotropic, randomly rotated point sources.
+  std::vector<MetricSource> s = sphere_sources(count, seed, 0.01);
+  std::mt19937_64 rng(seed + 1);
+  for (int i = 0; i < count / 10; ++i) {
+    const Eigen::Matrix3d r =
+        Eigen::Quaterniond::UnitRandom().toRotationMatrix();  // uses std::rand: seed it
+    s.push_back({testing::random_point(rng, unit_box()), Metric::from_sizes(0.003, 0.01, 0.03, r)});
+  }
+  return s;
+}
+
+double worst_edge_gradation(const OctreeControlSpace& cs) {
+  std::vector<Eigen::Vector3d> x;
+  std::vector<Metric> m;
+  cs.for_each_node([&](std::int64_t, const Eigen::Vector3d& p, const Metric& mm) {
+    x.push_back(p);
+    m.push_back(mm);
+  });
+  double worst = 1.0;
+  for (const auto& e : cs.node_edges()) {
+    worst = std::max(worst, gradation(x[e.a], m[e.a], x[e.b], m[e.b]));
+  }
+  return worst;
+}
+
+double worst_segment_gradation(const OctreeControlSpace& cs, unsigned seed) {
+  // 1000 segments sampled in 200 steps: half short ones (through the refined shell), half long.
+  std::mt19937_64 rng(seed);
+  double worst = 1.0;
+  for (int i = 0; i < 1000; ++i) {
+    const Eigen::Vector3d a = testing::random_point(rng, cs.box());
+    Eigen::Vector3d b = testing::random_point(rng, cs.box());
+    if (i % 2) b = a + 0.05 * (b - a);
+    worst = std::max(worst, testing::segment_gradation(cs, a, b, 200));
+  }
+  return worst;
+}
+
+TEST(AcsGradation, BoundedAlongEveryOctreeEdgeForAnisotropicFields) {
+  std::srand(3);
+  for (BuildMethod method : {BuildMethod::kIntersection, BuildMethod::kAverage}) {
+    OctreeControlSpace cs(unit_box(), params());
+    cs.build(mixed_sources(400, 21), method);
+    EXPECT_LE(worst_edge_gradation(cs), cs.parameters().beta * 1.01);
+  }
+}
+
+TEST(AcsGradation, BoundedAlongRandomSegmentsForIsotropicFields) {
+  // Isotropic sizes varying over the sphere plus finer point sources (hanging nodes galore).
+  std::vector<MetricSource> s = sphere_sources(400, 21, 0.01);
+  for (auto& x : s) x.metric = Metric::isotropic(x.metric.sizes()(0));
+  std::mt19937_64 rng(22);
+  for (int i = 0; i < 40; ++i) s.push_back({testing::random_point(rng, unit_box()), Metric::isotropic(0.003)});
+  for (BuildMethod method : {BuildMethod::kIntersection, BuildMethod::kAverage}) {
+    OctreeControlSpace cs(unit_box(), params());
+    cs.build(s, method);
+    EXPECT_LE(worst_edge_gradation(cs), cs.parameters().beta * 1.01);
+    const double worst = worst_segment_gradation(cs, 29);
+    EXPECT_LE(worst, cs.parameters().beta * 1.01) << "method " << int(method);
+    RecordProperty("worst_segment_isotropic_" + std::to_string(int(method)), std::to_string(worst));
+  }
+}
+
+TEST(AcsGradation, AnisotropicSegmentGradationStaysWithinTheStatedBound) {
+  // Linear-T blends of rotated anisotropic node metrics can exceed β inside a cell although
+  // every edge is bounded (docs/control-space.md, "gradation"); the stated bound is 1.25·β for
+  // the sphere field (anisotropy 2).
+  OctreeControlSpace cs(unit_box(), params());
+  cs.build(sphere_sources(400, 21, 0.01), BuildMethod::kIntersection);
+  const double worst = worst_segment_gradation(cs, 31);
+  EXPECT_LE(worst, 1.25 * cs.parameters().beta);
+  RecordProperty("worst_segment_anisotropic", std::to_string(worst));
+}
+
+TEST(AcsGradation, EdgeModeBoundsEdgesOnlyAndDiagonalsExceedBeta) {
+  // The authors' rule (β on axis edges) is weaker along diagonals: why kSegments is default.
+  ControlSpaceParameters p = params();
+  p.gradation = GradationMode::kEdges;
+  OctreeControlSpace cs(unit_box(), p);
+  const MetricSource s{Eigen::Vector3d(0.5, 0.5, 0.5), Metric::isotropic(0.002)};
+  cs.build(std::span(&s, 1), BuildMethod::kIntersection);
+  std::vector<Eigen::Vector3d> x;
+  std::vector<Metric> m;
+  cs.for_each_node([&](std::int64_t, const Eigen::Vector3d& q, const Metric& mm) {
+    x.push_back(q);
+    m.push_back(mm);
+  });
+  double worst_edge = 1.0;
+  for (const auto& e : cs.node_edges()) {
+    worst_edge = std::max(worst_edge, gradation(x[e.a], m[e.a], x[e.b], m[e.b]));
+  }
+  EXPECT_LE(worst_edge, 2.0 * 1.01);
+  const double diag = testing::segment_gradation(cs, Eigen::Vector3d(0.5, 0.5, 0.5),
+                                                 Eigen::Vector3d(0.6, 0.6, 0.6), 400);
+  EXPECT_GT(diag, 2.0 * 1.1);
+}
+
+// Reference: sweep every edge in both directions until nothing changes; returns the worst δ_T
+// between that fixpoint and the heap-ordered smoothing of the same raw field.
+double heap_vs_sweeps(const std::vector<MetricSource>& sources) {
+  OctreeControlSpace cs(unit_box(), params());
+  cs.update(sources, /*smooth=*/false);
+  // Reference: sweep every edge in both directions until nothing changes.
+  std::vector<Eigen::Vector3d> x;
+  std::vector<Metric> m;
+  cs.for_each_node([&](std::int64_t, const Eigen::Vector3d& q, const Metric& mm) {
+    x.push_back(q);
+    m.push_back(mm);
+  });
+  const auto edges = cs.node_edges();
+  int sweeps = 0;
+  for (bool changed = true; changed && sweeps < 10000; ++sweeps) {
+    changed = false;
+    for (const auto& e : edges) {
+      for (int dir = 0; dir < 2; ++dir) {
+        const auto a = dir ? e.b : e.a, b = dir ? e.a : e.b;
+        const Metric nb = bound_by_gradation(x[a], m[a], x[b], m[b], e.beta);
+        if ((nb.length_form() - m[b].length_form()).norm() >
+            1e-12 * m[b].length_form().norm()) {
+          m[b] = nb;
+          changed = true;
+        }
+      }
+    }
+  }
+  EXPECT_LT(sweeps, 10000);
+  EXPECT_GT(sweeps, 2);  // a real propagation, not a trivial case
+  cs.smooth();
+  double worst = 0.0;
+  cs.for_each_node([&](std::int64_t i, const Eigen::Vector3d&, const Metric& mm) {
+    worst = std::max(worst, nonconformity_length_form(mm, m[i]));
+  });
+  std::cout << "sweeps " << sweeps << " worst " << worst << "\n";
+  return worst;
+}
+
+TEST(AcsGradation, HeapOrderMatchesRepeatedSweeps) {
+  // Isotropic: the fixpoint is unique (Dijkstra), so both agree to rounding.
+  std::vector<MetricSource> iso = sphere_sources(60, 31, 0.01);
+  for (auto& x : iso) x.metric = Metric::isotropic(x.metric.sizes()(0));
+  EXPECT_LE(heap_vs_sweeps(iso), 1e-6);
+  // Anisotropic: intersections in a different order reach a slightly different fixpoint.
+  EXPECT_LE(heap_vs_sweeps(sphere_sources(60, 31, 0.01)), 0.1);
+}
+
+TEST(AcsGradation, IncrementalUpdateMatchesRebuildAndStaysLocal) {
+  std::srand(7);
+  const auto base = sphere_sources(2000, 41, 0.01);
+  std::vector<MetricSource> extra;
+  std::mt19937_64 rng(43);
+  for (int i = 0; i < 100; ++i) {
+    // A patch of finer requests on one side of the sphere.
+    Eigen::Vector3d n = Eigen::Vector3d(1, 0.2, 0.1) + 0.3 * testing::random_point(rng, unit_box());
+    n.normalize();
+    extra.push_back({Eigen::Vector3d::Constant(0.5) + 0.35 * n, Metric::isotropic(0.004)});
+  }
+  OctreeControlSpace live(unit_box(), params());
+  live.build(base, BuildMethod::kIntersection);
+  const std::size_t nodes = live.stats().nodes;
+  const ControlSpaceUpdateReport rep = live.update(extra);
+  std::vector<MetricSource> all = base;
+  all.insert(all.end(), extra.begin(), extra.end());
+  OctreeControlSpace full(unit_box(), params());
+  full.build(all, BuildMethod::kIntersection);
+  // Same field at every source and at points near the sphere, within δ_T <= 0.25.
+  double worst = 0.0;
+  for (const auto& s : all) {
+    worst = std::max(worst, nonconformity_length_form(live.metric_at(s.position),
+                                                      full.metric_at(s.position)));
+  }
+  EXPECT_LE(worst, 0.25);
+  RecordProperty("worst_delta_incremental_vs_rebuild", std::to_string(worst));
+  // Both satisfy the new requests.
+  for (const auto& s : extra) EXPECT_LE(live.metric_at(s.position).sizes()(2), 0.004 * (1 + 1e-9));
+  const ControlSpaceUpdateReport rebuild = full.build(all, BuildMethod::kIntersection);
+  std::cout << "incremental touched " << rep.nodes_touched << " of " << live.stats().nodes
+            << " nodes (before " << nodes << "), rebuild touched " << rebuild.nodes_touched
+            << ", worst delta " << worst << "\n";
+  EXPECT_LT(rep.nodes_touched * 4, rebuild.nodes_touched);
+  EXPECT_GT(rep.nodes_touched, 0u);
+}
+
+}  // namespace
+}  // namespace acsmesh
