@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   acsmesh::cli::register_info_command(app, exit_code);
   acsmesh::cli::register_generate_command(app, exit_code);
+  acsmesh::cli::register_eval_command(app, exit_code);
 
   try {
     app.parse(argc, argv);

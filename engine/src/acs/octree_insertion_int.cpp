@@ -1,9 +1,11 @@
 // INT insertion (paper §4.2, method 1): a source is sifted down to its leaf; the leaf is split
-// while the source would change the field noticeably (δ_T(c, c ∩ s) > split_delta) and the
-// leaf is long in the source's metric (side > split_length); then the source is intersected
+// while the source would change one of the leaf's nodes noticeably (δ_T(n, n ∩ s) >
+// split_delta) and the leaf is long in the source's metric (side > split_length); then the
+// source is intersected
 // into the final leaf's real nodes. Unlike the authors' code, small-δ sources are intersected
 // too, so the field at a source always satisfies it (the update API relies on it).
 
+#include <array>
 #include <cmath>
 
 #include "acsmesh/metric_clamp.hpp"
@@ -17,6 +19,45 @@ Metric clamped_source_metric(const OctreeData& d, const MetricSource& s) {
   return clamp_sizes(s.metric, d.params.h_min, d.params.h_max);
 }
 
+namespace {
+
+// The real nodes of a leaf: its corners and, in a leaf next to finer ones, the real nodes at
+// its child positions (they take part in interpolation at the source too).
+int real_nodes(const OctreeData& d, std::int32_t leaf, std::array<std::int32_t, 27>& nodes) {
+  int count = 0;
+  const Cell& c = d.cells[leaf];
+  if (c.sub >= 0) {
+    for (std::int32_t n : d.subdiv[c.sub]) {
+      if (n >= 0) nodes[count++] = n;
+    }
+  } else {
+    for (std::int32_t n : c.corner) nodes[count++] = n;
+  }
+  return count;
+}
+
+// True when intersecting the source into some real node of the leaf would change that node by
+// δ_T > split_delta. Deciding on the nodes, not on the value interpolated at the source, keeps
+// a fine source from being written into the far corners of a large leaf whose interpolated
+// value happens to be close to it already (that over-refined whole leaves and made INT depend
+// on the order of nearly equal sources).
+bool changes_any_node(const OctreeData& d, std::int32_t leaf, const Metric& ms,
+                      const Eigen::Matrix3d& tinv) {
+  std::array<std::int32_t, 27> nodes;
+  const int count = real_nodes(d, leaf, nodes);
+  for (int i = 0; i < count; ++i) {
+    const Eigen::Matrix3d& tn = d.t[nodes[i]];
+    // ‖T_s⁻¹ T_n‖_F ≤ 1 bounds the spectral norm: the node's unit ball lies inside the
+    // source's, so the intersection leaves the node as it is.
+    if ((tinv * tn).squaredNorm() <= 1.0) continue;
+    const Metric m = Metric::from_length_form(tn);
+    if (nonconformity_length_form(m, intersect(m, ms)) > d.params.split_delta) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 InsertResult insert_source_int(OctreeData& d, const MetricSource& s,
                                std::vector<std::int32_t>& touched) {
   InsertResult r;
@@ -29,23 +70,12 @@ InsertResult insert_source_int(OctreeData& d, const MetricSource& s,
     double side = 0.0;
     for (int k = 0; k < 3; ++k) side = std::max(side, tinv.col(k).norm() * size * d.unit(k));
     if (side <= d.params.split_length) break;
-    const Metric c = Metric::from_length_form(d.value_in_leaf(leaf, g));
-    if (nonconformity_length_form(c, intersect(c, ms)) <= d.params.split_delta) break;
+    if (!changes_any_node(d, leaf, ms, tinv)) break;
     r.splits += d.split(leaf, &touched, nullptr);
     leaf = d.locate(g);
   }
-  // The real nodes of the final leaf: its corners and, in a leaf next to finer ones, the real
-  // nodes at its child positions (they take part in interpolation at the source too).
   std::array<std::int32_t, 27> nodes;
-  int count = 0;
-  const Cell& c = d.cells[leaf];
-  if (c.sub >= 0) {
-    for (std::int32_t n : d.subdiv[c.sub]) {
-      if (n >= 0) nodes[count++] = n;
-    }
-  } else {
-    for (std::int32_t n : c.corner) nodes[count++] = n;
-  }
+  const int count = real_nodes(d, leaf, nodes);
   for (int i = 0; i < count; ++i) {
     const std::int32_t n = nodes[i];
     const Metric m = intersect(Metric::from_length_form(d.t[n]), ms);
