@@ -11,4 +11,9 @@ namespace acsmesh {
 // through factors so that nothing squares a condition number (docs/metric.md).
 Metric intersect(const Metric& m1, const Metric& m2);
 
+// True when inner's unit ball lies inside outer's (inner asks for no larger size than outer in
+// any direction), decided with a safety margin of 1e-6: σmax(T_outer⁻¹·T_inner) ≤ 1 − 1e-6.
+// Then outer ∩ inner = inner exactly; intersect() uses it as its fast path.
+bool metric_contains(const Metric& outer, const Metric& inner);
+
 }  // namespace acsmesh

@@ -1,0 +1,115 @@
+// End-to-end timing of control-space construction on a real mesh's metric sources: INT and
+// AVE builds (with and without gradation smoothing), leaves and bytes, batched query
+// throughput, and an incremental update of 1000 sources against a full rebuild, in one run.
+// Usage: bench_control_space_build FILE
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "acsmesh/mesh_io.hpp"
+#include "acsmesh/octree_control_space.hpp"
+#include "acsmesh/prepared_mesh.hpp"
+#include "acsmesh/source_generation.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Times control-space construction, queries and incremental updates"};
+  std::string file;
+  app.add_option("file", file, "Mesh file")->required();
+  CLI11_PARSE(app, argc, argv);
+
+  acsmesh::PreparedMesh prepared = acsmesh::prepare_mesh(acsmesh::read_mesh_file(file));
+  auto so = acsmesh::SourceGenerationOptions::for_diagonal(prepared.diagonal);
+  acsmesh::GeneratedSources g = acsmesh::generate_mesh_sources(prepared, so);
+  Eigen::AlignedBox3d bbox;
+  for (auto v : prepared.mesh.vertices()) {
+    const auto& p = prepared.mesh.point(v);
+    bbox.extend(Eigen::Vector3d(p[0], p[1], p[2]));
+  }
+  acsmesh::ControlSpaceParameters cp;
+  cp.h_min = so.sizing.h_min;
+  cp.h_max = so.sizing.h_max;
+  std::printf("%s: %zu faces, %zu sources\n", file.c_str(), prepared.mesh.n_faces(),
+              g.sources.size());
+
+  for (auto method : {acsmesh::BuildMethod::kIntersection, acsmesh::BuildMethod::kAverage}) {
+    const char* name = method == acsmesh::BuildMethod::kIntersection ? "INT" : "AVE";
+    acsmesh::OctreeControlSpace cs(bbox, cp);
+    auto t0 = Clock::now();
+    cs.build(g.sources, method);
+    const double build = since(t0);
+    t0 = Clock::now();
+    cs.smooth();  // a second pass costs only the check: the field is already graded
+    const double resmooth = since(t0);
+    const auto st = cs.stats();
+    std::printf("%s build (incl. gradation): %.3f s; re-smoothing a graded field: %.3f s; "
+                "%zu leaves, %zu nodes, depth %d, %.1f MB\n",
+                name, build, resmooth, st.leaves, st.nodes, st.max_depth,
+                static_cast<double>(st.bytes) / 1e6);
+  }
+
+  // Gradation alone: insert without smoothing, then smooth.
+  {
+    acsmesh::OctreeControlSpace cs(bbox, cp);
+    auto t0 = Clock::now();
+    cs.update(g.sources, false);
+    const double insert = since(t0);
+    t0 = Clock::now();
+    auto report = cs.smooth();
+    std::printf("INT insertion only: %.3f s; gradation smoothing: %.3f s (%zu nodes touched)\n",
+                insert, since(t0), report.nodes_touched);
+  }
+
+  // Queries at points inside the box near the surface (the mesh vertices, shuffled).
+  acsmesh::OctreeControlSpace cs(bbox, cp);
+  cs.build(g.sources, acsmesh::BuildMethod::kIntersection);
+  std::vector<Eigen::Vector3d> points;
+  for (auto v : prepared.mesh.vertices()) {
+    const auto& p = prepared.mesh.point(v);
+    points.emplace_back(p[0], p[1], p[2]);
+  }
+  std::shuffle(points.begin(), points.end(), std::mt19937_64(1));
+  std::vector<acsmesh::Metric> out(points.size());
+  auto t0 = Clock::now();
+  cs.metric_at(points, out);
+  const double q = since(t0);
+  std::printf("batched query: %zu points in %.3f s = %.2f M points/s (1 thread)\n",
+              points.size(), q, static_cast<double>(points.size()) / q / 1e6);
+
+  // Incremental update: 1000 finer sources at random surface points vs a full rebuild.
+  std::mt19937_64 rng(7);
+  std::vector<acsmesh::MetricSource> extra;
+  for (int i = 0; i < 1000; ++i) {
+    acsmesh::MetricSource s;
+    s.position = points[rng() % points.size()];
+    s.metric = acsmesh::Metric::isotropic(0.5 * cs.metric_at(s.position).sizes()(0));
+    extra.push_back(s);
+  }
+  acsmesh::OctreeControlSpace live = cs.clone();
+  t0 = Clock::now();
+  auto report = live.update(extra);
+  const double update = since(t0);
+  std::vector<acsmesh::MetricSource> all = g.sources;
+  all.insert(all.end(), extra.begin(), extra.end());
+  acsmesh::OctreeControlSpace rebuilt(bbox, cp);
+  t0 = Clock::now();
+  rebuilt.build(all, acsmesh::BuildMethod::kIntersection);
+  const double rebuild = since(t0);
+  std::printf("update of 1000 sources: %.4f s (%zu nodes changed, %zu touched); full rebuild: "
+              "%.3f s; rebuild/update = %.1fx\n",
+              update, report.nodes_changed, report.nodes_touched, rebuild, rebuild / update);
+  return 0;
+}
