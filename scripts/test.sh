@@ -14,7 +14,8 @@ ctest --test-dir "$root/build" --output-on-failure -j2 --timeout 600
 
 if [ "${ACSMESH_SKIP_SANITIZERS:-0}" != "1" ]; then
   echo "== unit tests under AddressSanitizer + UBSan =="
-  ACSMESH_BUILD_TYPE=Debug bash scripts/build.sh "$root/build-asan" -DACSMESH_SANITIZE=ON \
+  # Optimised (-O2 -g): ASan and UBSan keep their checks, and the suite runs ~3x faster than -O0.
+  ACSMESH_BUILD_TYPE=RelWithDebInfo bash scripts/build.sh "$root/build-asan" -DACSMESH_SANITIZE=ON \
     -DACSMESH_BUILD_CLIENT=OFF
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir "$root/build-asan" --output-on-failure -j2 -L unit --timeout 900
