@@ -11,5 +11,6 @@ namespace acsmesh::cli {
 void register_info_command(CLI::App& app, int& exit_code);
 void register_generate_command(CLI::App& app, int& exit_code);
 void register_eval_command(CLI::App& app, int& exit_code);
+void register_control_space_command(CLI::App& app, int& exit_code);
 
 }  // namespace acsmesh::cli
