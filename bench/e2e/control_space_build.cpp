@@ -1,7 +1,7 @@
 // End-to-end timing of control-space construction on a real mesh's metric sources: INT and
 // AVE builds (with and without gradation smoothing), leaves and bytes, batched query
 // throughput, and an incremental update of 1000 sources against a full rebuild, in one run.
-// Usage: bench_control_space_build FILE
+// Usage: bench_control_space_build [--skip-ave] FILE
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -28,7 +28,9 @@ double since(Clock::time_point t0) {
 int main(int argc, char** argv) {
   CLI::App app{"Times control-space construction, queries and incremental updates"};
   std::string file;
+  bool skip_ave = false;
   app.add_option("file", file, "Mesh file")->required();
+  app.add_flag("--skip-ave", skip_ave, "Do not time the AVE build (slow on large meshes)");
   CLI11_PARSE(app, argc, argv);
 
   acsmesh::PreparedMesh prepared = acsmesh::prepare_mesh(acsmesh::read_mesh_file(file));
@@ -46,6 +48,7 @@ int main(int argc, char** argv) {
               g.sources.size());
 
   for (auto method : {acsmesh::BuildMethod::kIntersection, acsmesh::BuildMethod::kAverage}) {
+    if (skip_ave && method == acsmesh::BuildMethod::kAverage) continue;
     const char* name = method == acsmesh::BuildMethod::kIntersection ? "INT" : "AVE";
     acsmesh::OctreeControlSpace cs(bbox, cp);
     auto t0 = Clock::now();
