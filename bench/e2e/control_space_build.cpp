@@ -36,11 +36,7 @@ int main(int argc, char** argv) {
   acsmesh::PreparedMesh prepared = acsmesh::prepare_mesh(acsmesh::read_mesh_file(file));
   auto so = acsmesh::SourceGenerationOptions::for_diagonal(prepared.diagonal);
   acsmesh::GeneratedSources g = acsmesh::generate_mesh_sources(prepared, so);
-  Eigen::AlignedBox3d bbox;
-  for (auto v : prepared.mesh.vertices()) {
-    const auto& p = prepared.mesh.point(v);
-    bbox.extend(Eigen::Vector3d(p[0], p[1], p[2]));
-  }
+  const Eigen::AlignedBox3d bbox = acsmesh::bounding_box(prepared.mesh);
   acsmesh::ControlSpaceParameters cp;
   cp.h_min = so.sizing.h_min;
   cp.h_max = so.sizing.h_max;
@@ -58,10 +54,11 @@ int main(int argc, char** argv) {
     cs.smooth();  // a second pass costs only the check: the field is already graded
     const double resmooth = since(t0);
     const auto st = cs.stats();
-    std::printf("%s build (incl. gradation): %.3f s; re-smoothing a graded field: %.3f s; "
-                "%zu leaves, %zu nodes, depth %d, %.1f MB\n",
-                name, build, resmooth, st.leaves, st.nodes, st.max_depth,
-                static_cast<double>(st.bytes) / 1e6);
+    std::printf(
+        "%s build (incl. gradation): %.3f s; re-smoothing a graded field: %.3f s; "
+        "%zu leaves, %zu nodes, depth %d, %.1f MB\n",
+        name, build, resmooth, st.leaves, st.nodes, st.max_depth,
+        static_cast<double>(st.bytes) / 1e6);
   }
 
   // Gradation alone: insert without smoothing, then smooth.
@@ -89,8 +86,8 @@ int main(int argc, char** argv) {
   auto t0 = Clock::now();
   cs.metric_at(points, out);
   const double q = since(t0);
-  std::printf("batched query: %zu points in %.3f s = %.2f M points/s (1 thread)\n",
-              points.size(), q, static_cast<double>(points.size()) / q / 1e6);
+  std::printf("batched query: %zu points in %.3f s = %.2f M points/s (1 thread)\n", points.size(),
+              q, static_cast<double>(points.size()) / q / 1e6);
 
   // Incremental update: 1000 finer sources at random surface points vs a full rebuild.
   std::mt19937_64 rng(7);
@@ -111,8 +108,9 @@ int main(int argc, char** argv) {
   t0 = Clock::now();
   rebuilt.build(all, acsmesh::BuildMethod::kIntersection);
   const double rebuild = since(t0);
-  std::printf("update of 1000 sources: %.4f s (%zu nodes changed, %zu touched); full rebuild: "
-              "%.3f s; rebuild/update = %.1fx\n",
-              update, report.nodes_changed, report.nodes_touched, rebuild, rebuild / update);
+  std::printf(
+      "update of 1000 sources: %.4f s (%zu nodes changed, %zu touched); full rebuild: "
+      "%.3f s; rebuild/update = %.1fx\n",
+      update, report.nodes_changed, report.nodes_touched, rebuild, rebuild / update);
   return 0;
 }

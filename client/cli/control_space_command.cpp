@@ -56,19 +56,14 @@ int run_control_space(const ControlSpaceArgs& args) {
               g.stats.face_sources, g.stats.contour_sources, g.stats.fits, g.stats.accepted_fits,
               g.stats.seconds);
 
-  Eigen::AlignedBox3d bbox;
-  for (auto v : prepared.mesh.vertices()) {
-    const auto& p = prepared.mesh.point(v);
-    bbox.extend(Eigen::Vector3d(p[0], p[1], p[2]));
-  }
+  const Eigen::AlignedBox3d bbox = bounding_box(prepared.mesh);
   ControlSpaceParameters cp;
   cp.h_min = so.sizing.h_min;
   cp.h_max = so.sizing.h_max;
   cp.beta = args.gradation;
   OctreeControlSpace cs(bbox, cp);
   t0 = std::chrono::steady_clock::now();
-  cs.build(g.sources,
-           args.method == "ave" ? BuildMethod::kAverage : BuildMethod::kIntersection);
+  cs.build(g.sources, args.method == "ave" ? BuildMethod::kAverage : BuildMethod::kIntersection);
   const ControlSpaceStats st = cs.stats();
   std::printf("control space (%s): %zu leaves, %zu nodes, depth %d, %.1f MB (%.3f s)\n",
               args.method.c_str(), st.leaves, st.nodes, st.max_depth,

@@ -4,14 +4,6 @@
 
 namespace acsmesh {
 
-namespace {
-
-Eigen::Vector3d to_eigen(const OpenMesh::Vec3d& p) {
-  return {p[0], p[1], p[2]};
-}
-
-}  // namespace
-
 Eigen::Vector3d face_centroid(const PolyMesh& mesh, OpenMesh::FaceHandle face) {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   int n = 0;

@@ -58,11 +58,7 @@ Table1Result evaluate_table1(const Table1Options& options) {
     result.source_sets.insert(result.source_sets.begin(), {"F", at.size(), 0});
   }
 
-  Eigen::AlignedBox3d bbox;
-  for (auto v : prepared.mesh.vertices()) {
-    const auto& p = prepared.mesh.point(v);
-    bbox.extend(Eigen::Vector3d(p[0], p[1], p[2]));
-  }
+  const Eigen::AlignedBox3d bbox = bounding_box(prepared.mesh);
   ControlSpaceParameters cp;
   cp.h_min = so.sizing.h_min;
   cp.h_max = so.sizing.h_max;
@@ -87,12 +83,12 @@ Table1Result evaluate_table1(const Table1Options& options) {
     vertices.emplace_back(p[0], p[1], p[2]);
   }
   const std::array<std::pair<const char*, const char*>, 7> pairs = {{{"INT-F", "AVE-F"},
-                                                                      {"INT-F", "INT-0"},
-                                                                      {"INT-F", "INT-01"},
-                                                                      {"INT-F", "INT-012"},
-                                                                      {"AVE-F", "AVE-0"},
-                                                                      {"AVE-F", "AVE-01"},
-                                                                      {"AVE-F", "AVE-012"}}};
+                                                                     {"INT-F", "INT-0"},
+                                                                     {"INT-F", "INT-01"},
+                                                                     {"INT-F", "INT-012"},
+                                                                     {"AVE-F", "AVE-0"},
+                                                                     {"AVE-F", "AVE-01"},
+                                                                     {"AVE-F", "AVE-012"}}};
   std::vector<Metric> a(vertices.size()), b(vertices.size());
   for (const auto& [first, second] : pairs) {
     spaces[first]->metric_at(vertices, a);
@@ -125,13 +121,14 @@ std::string to_text(const Table1Result& r) {
   for (int form = 0; form < 2; ++form) {
     out += form == 0 ? "\nTable 1, delta on the length form T (as the authors' code):\n"
                      : "\nThe same pairs, delta on the tensor M (the paper's eq. 6-7):\n";
-    out += "ACS1     ACS2     delta_min  delta_max   [0,0.5)  [0.5,1)    [1,2)    [2,4) "
-           " [4,inf)\n";
+    out +=
+        "ACS1     ACS2     delta_min  delta_max   [0,0.5)  [0.5,1)    [1,2)    [2,4) "
+        " [4,inf)\n";
     for (const auto& row : r.rows) {
       const DeltaStatistics& s = form == 0 ? row.on_length_form : row.on_tensor;
       std::snprintf(line, sizeof line, "%-8s %-8s %9.2g  %9.3g  %8zu %8zu %8zu %8zu %8zu\n",
-                    row.first.c_str(), row.second.c_str(), s.min, s.max, s.buckets[0],
-                    s.buckets[1], s.buckets[2], s.buckets[3], s.buckets[4]);
+                    row.first.c_str(), row.second.c_str(), s.min, s.max, s.buckets[0], s.buckets[1],
+                    s.buckets[2], s.buckets[3], s.buckets[4]);
       out += line;
     }
   }

@@ -63,10 +63,6 @@ void validate(const SourceGenerationOptions& o) {
 
 namespace {
 
-Eigen::Vector3d to_eigen(const OpenMesh::Vec3d& p) {
-  return {p[0], p[1], p[2]};
-}
-
 // Per-thread worker: fits, curvature sources and contour sources for single faces.
 class FaceWorker {
  public:
@@ -128,11 +124,12 @@ class FaceWorker {
       // (CAD) data the projection only adds the quadric's own model error (16 % in curvature on
       // a 20-gon rim), so a chain that already is a smooth curve to 2e-4 of its length is
       // used as it is; a noisy one is projected and smoothed by a least-squares parabola.
-      CurveFit c = CurveFit::fit(raw_, 0.5 * (p0 + p1), straight, 2e-4 * length);
+      const Eigen::Vector3d edge_mid = 0.5 * (p0 + p1);
+      const Eigen::Vector3d mid = q.project(edge_mid);
+      CurveFit c = CurveFit::fit(raw_, edge_mid, straight, 2e-4 * length);
       if (c.result() != CurveFitResult::kCurved && c.result() != CurveFitResult::kStraight) {
-        c = CurveFit::fit(chain_, q.project(0.5 * (p0 + p1)), straight, tolerance, 2);
+        c = CurveFit::fit(chain_, mid, straight, tolerance, 2);
       }
-      const Eigen::Vector3d mid = q.project(0.5 * (p0 + p1));
       if (c.result() == CurveFitResult::kStraight) {
         ++stats.contour_straight;
         continue;
