@@ -1,19 +1,7 @@
 #!/usr/bin/env bash
 # Runs the real `acsmesh control-space`, `generate t1` and `eval table1` commands.
 # Usage: control_space_cli_test.sh ACSMESH_BINARY TEST_DATA_DIR
-set -u
-bin=$1
-data=$2
-py=/usr/bin/python3
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0
-failed=0
-check() {  # check NAME CONDITION...
-  local name=$1
-  shift
-  if "$@"; then passed=$((passed + 1)); else echo "FAIL: $name"; failed=$((failed + 1)); fi
-}
+source "$(dirname "$0")/harness.bash" "$@"
 
 "$bin" control-space "$data/cylinder.obj" --save "$tmp/c.acs" --vtk "$tmp/c.vtu" >"$tmp/out.txt"
 check "control-space exit 0" test $? -eq 0
@@ -57,5 +45,4 @@ sys.exit(0 if ok else 1)
 PY
 check "table1 aims" test $? -eq 0
 
-echo "$passed passed, $failed failed"
-test "$failed" -eq 0
+finish

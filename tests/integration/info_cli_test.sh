@@ -1,19 +1,7 @@
 #!/usr/bin/env bash
 # Runs the real `acsmesh info` binary on real files and crafted bad files.
 # Usage: info_cli_test.sh ACSMESH_BINARY TEST_DATA_DIR
-set -u
-bin=$1
-data=$2
-py=/usr/bin/python3
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0
-failed=0
-check() {  # check NAME CONDITION...
-  local name=$1
-  shift
-  if "$@"; then passed=$((passed + 1)); else echo "FAIL: $name"; failed=$((failed + 1)); fi
-}
+source "$(dirname "$0")/harness.bash" "$@"
 json_field() {  # json_field FILE PYTHON_EXPR
   "$py" -c "import json,sys; d=json.load(open('$1')); print($2)"
 }
@@ -52,5 +40,4 @@ check "random bytes exit 1" test $? -eq 1
 "$bin" info "$tmp/does-not-exist.obj" 2>/dev/null >/dev/null
 check "missing file is an error" test $? -ne 0
 
-echo "$passed passed, $failed failed"
-test "$failed" -eq 0
+finish
