@@ -8,7 +8,7 @@ packages=(
   clang-14 libclang-rt-14-dev
   libeigen3-dev libopenmesh-dev libdraco-dev draco
   libgtest-dev libgmock-dev libbenchmark-dev
-  libtbb-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
+  libtbb-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libpng-dev
   libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc
   python3-grpcio python3-protobuf python3-numpy
 )

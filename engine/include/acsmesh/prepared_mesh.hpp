@@ -74,5 +74,7 @@ PreparedMesh prepare_mesh(PolygonSoup soup, const PrepOptions& options = {});
 
 // Converts a prepared mesh back to a soup (polygons kept), e.g. to write it out.
 PolygonSoup to_soup(const PolyMesh& mesh);
+// The same for a triangle mesh (e.g. a remeshing result); no deleted elements allowed.
+PolygonSoup to_soup(const TriMesh& mesh);
 
 }  // namespace acsmesh

@@ -65,7 +65,10 @@ PreparedMesh prepare_mesh(PolygonSoup soup, const PrepOptions& options) {
   return out;
 }
 
-PolygonSoup to_soup(const PolyMesh& mesh) {
+namespace {
+
+template <class Mesh>
+PolygonSoup soup_of(const Mesh& mesh) {
   PolygonSoup soup;
   soup.points.reserve(mesh.n_vertices());
   for (OpenMesh::VertexHandle v : mesh.vertices()) {
@@ -82,5 +85,10 @@ PolygonSoup to_soup(const PolyMesh& mesh) {
   }
   return soup;
 }
+
+}  // namespace
+
+PolygonSoup to_soup(const PolyMesh& mesh) { return soup_of(mesh); }
+PolygonSoup to_soup(const TriMesh& mesh) { return soup_of(mesh); }
 
 }  // namespace acsmesh

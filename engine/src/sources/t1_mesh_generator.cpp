@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <random>
 #include <utility>
 #include <vector>
 
 #include "acsmesh/input_error.hpp"
 #include "acsmesh/parametric_surface.hpp"
+#include "mesh/seeded_random.hpp"
 
 namespace acsmesh {
 
@@ -16,17 +16,7 @@ namespace {
 
 constexpr double kTwoPi = 6.283185307179586476925286766559;
 
-// Uniform double in [0, 1) from the fully specified mt19937_64 bit stream: the standard's
-// distributions differ between library implementations, this does not.
-class Random {
- public:
-  explicit Random(std::uint64_t seed) : engine_(seed) {}
-  double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
-  std::size_t below(std::size_t n) { return static_cast<std::size_t>(uniform() * n); }
-
- private:
-  std::mt19937_64 engine_;
-};
+using Random = SeededRandom;
 
 using Loop = std::vector<std::uint32_t>;
 using DirectedEdge = std::pair<std::uint32_t, std::uint32_t>;
