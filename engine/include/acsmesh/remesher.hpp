@@ -1,0 +1,58 @@
+#pragma once
+// Remeshing driven by the control space (paper §2 step 5): edge splits, collapses, flips and
+// tangential smoothing measured in the metric, with every vertex kept on the reference
+// geometry and features preserved (docs/remeshing.md).
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <stdexcept>
+#include <vector>
+
+#include "acsmesh/mesh_types.hpp"
+
+namespace acsmesh {
+
+class ControlSpace;
+class ReferenceGeometry;
+struct TriangulatedMesh;
+
+struct RemeshParameters {
+  double split_length = 1.5, split_length_boundary = 1.8;  // metric lengths (paper's code)
+  double collapse_length = 0.68, collapse_length_boundary = 0.65;
+  int max_passes = 10;             // outer iterations
+  int smoothing_steps = 3;         // per pass
+  double hausdorff_tolerance = 0;  // absolute distance; 0 = no guard beyond the projection
+  double min_quality = 0.05;  // no operation creates a metric α below this unless it improves
+  double max_normal_angle_degrees = 60;  // max angle of a triangle normal from the reference
+
+  // Throws InputError(kInvalidParameter, "remesh parameters", <field>) when inconsistent.
+  void validate() const;
+};
+
+struct RemeshStats {
+  std::size_t splits = 0, collapses = 0, flips = 0, smoothing_moves = 0, passes = 0;
+  double seconds_split = 0, seconds_collapse = 0, seconds_flip = 0, seconds_smooth = 0;
+};
+
+struct RemeshResult {
+  TriMesh mesh;                            // compacted (garbage collected), face normals updated
+  std::vector<std::uint8_t> edge_flags;    // EdgeFlag bits per output edge (boundary/sharp kept)
+  std::vector<std::uint8_t> vertex_flags;  // VertexFlag bits per output vertex (corners)
+  RemeshStats stats;
+};
+
+// Thrown by remesh() when its progress callback returns false.
+class RemeshCancelled : public std::runtime_error {
+ public:
+  RemeshCancelled() : std::runtime_error("remeshing cancelled") {}
+};
+
+// Remeshes `start` (the triangulated input the reference was built from) to the control
+// space's metric. progress(fraction in [0,1]) is called between stages; when it returns false
+// the call throws RemeshCancelled. Deterministic for any thread count.
+RemeshResult remesh(const TriangulatedMesh& start, const ReferenceGeometry& reference,
+                    const ControlSpace& cs, const RemeshParameters& p = {},
+                    const std::function<bool(double)>& progress = {});
+
+}  // namespace acsmesh

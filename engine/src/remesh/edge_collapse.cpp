@@ -1,0 +1,156 @@
+// Edge collapse: edges shorter than the collapse length in the metric (boundary length for
+// feature edges) are collapsed, shortest first, when the result stays valid: topology
+// (OpenMesh's link condition plus a guard for closed tetrahedra), features (corners stay, a
+// feature vertex only slides along its own curve, interior edges never pull a feature vertex),
+// geometry (no inverted, degenerate or low-quality triangle, no edge above the split length)
+// and the Hausdorff guard on the new edges.
+
+#include <algorithm>
+#include <array>
+#include <utility>
+#include <vector>
+
+#include "acsmesh/prepared_mesh.hpp"
+#include "remesh/remesh_state.hpp"
+
+namespace acsmesh::remesh_ops {
+
+namespace {
+
+// Whether removing from_vertex(h) into to_vertex(h) respects the features.
+bool features_allow(const RemeshState& s, OpenMesh::HalfedgeHandle h) {
+  const TriMesh& m = s.mesh;
+  const auto v0 = m.from_vertex_handle(h), v1 = m.to_vertex_handle(h);
+  const VertexData& d0 = s.vd(v0);
+  if (d0.corner) return false;
+  const auto e = m.edge_handle(h);
+  if (s.is_feature(e)) {
+    // Along its own curve only: v0 slides into v1 on the same curve (or its end corner).
+    return d0.curve != kNoCurve && d0.curve == s.ed(e).curve &&
+           (s.vd(v1).corner || s.vd(v1).curve == d0.curve);
+  }
+  // An interior edge must not remove a feature vertex.
+  return d0.curve == kNoCurve;
+}
+
+// The quality of the worst triangle once v0 is moved to v1's place, or −1 when invalid.
+double collapse_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h) {
+  const TriMesh& m = s.mesh;
+  const auto v0 = m.from_vertex_handle(h), v1 = m.to_vertex_handle(h);
+  const Eigen::Vector3d p1 = s.pos(v1);
+  const VertexData& d1 = s.vd(v1);
+  const bool feature_edge = s.is_feature(m.edge_handle(h));
+  double worst = 2.0;
+  for (auto f : m.vf_range(v0)) {
+    std::array<OpenMesh::VertexHandle, 3> vs;
+    int k = 0;
+    bool has_v1 = false;
+    for (auto v : m.fv_range(f)) {
+      vs[k++] = v;
+      has_v1 |= v == v1;
+    }
+    if (has_v1) continue;  // removed by the collapse
+    std::array<Eigen::Vector3d, 3> ps;
+    std::array<const VertexData*, 3> ds;
+    for (int i = 0; i < 3; ++i) {
+      ps[i] = vs[i] == v0 ? p1 : s.pos(vs[i]);
+      ds[i] = vs[i] == v0 ? &d1 : &s.vd(vs[i]);
+    }
+    double q;
+    if (!s.triangle_ok(ps[0], ps[1], ps[2], *ds[0], *ds[1], *ds[2], q)) return -1.0;
+    worst = std::min(worst, q);
+  }
+  // No new edge may be long enough to need a split, nor leave the input.
+  for (auto hh : m.voh_range(v0)) {
+    const auto w = m.to_vertex_handle(hh);
+    if (w == v1) continue;
+    const auto e = m.edge_handle(hh);
+    const double limit =
+        s.is_feature(e) || feature_edge ? s.p.split_length_boundary : s.p.split_length;
+    const Eigen::Vector3d pw = s.pos(w);
+    if (RemeshState::metric_length(d1.tinv, s.vd(w).tinv, p1, pw) > limit) return -1.0;
+    if (!s.near_input(0.5 * (p1 + pw), d1.triangle)) return -1.0;
+  }
+  return worst;
+}
+
+// The worst α of the faces around v0 and v1 now.
+double current_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h) {
+  const TriMesh& m = s.mesh;
+  double worst = 2.0;
+  for (auto v : {m.from_vertex_handle(h), m.to_vertex_handle(h)}) {
+    for (auto f : m.vf_range(v)) worst = std::min(worst, s.face_alpha(f));
+  }
+  return worst;
+}
+
+// A collapse that would leave two triangles back to back (closed tetrahedron, or a valence-3
+// vertex next to the edge on both sides) is refused: is_collapse_ok accepts those.
+bool topology_allows(RemeshState& s, OpenMesh::HalfedgeHandle h) {
+  TriMesh& m = s.mesh;
+  if (!m.is_collapse_ok(h)) return false;
+  const auto v0 = m.from_vertex_handle(h), v1 = m.to_vertex_handle(h);
+  if (m.valence(v0) <= 3 && m.valence(v1) <= 3) return false;
+  for (auto hh : {h, m.opposite_halfedge_handle(h)}) {
+    if (m.is_boundary(hh)) continue;
+    const auto opp = m.to_vertex_handle(m.next_halfedge_handle(hh));
+    // An opposite vertex of valence 3 would end with valence 2.
+    if (m.valence(opp) <= 3 && !m.is_boundary(opp)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::size_t collapse_short_edges(RemeshState& s) {
+  TriMesh& m = s.mesh;
+  auto threshold = [&](OpenMesh::EdgeHandle e) {
+    return s.is_feature(e) ? s.p.collapse_length_boundary : s.p.collapse_length;
+  };
+  std::vector<std::pair<double, int>> queue;
+  for (auto e : m.edges()) {
+    if (m.status(e).deleted()) continue;
+    const double l = s.edge_length(e);
+    if (l < threshold(e)) queue.emplace_back(l, e.idx());
+  }
+  std::sort(queue.begin(), queue.end());
+  std::size_t collapses = 0;
+  for (const auto& [length, index] : queue) {
+    const OpenMesh::EdgeHandle e(index);
+    if (m.status(e).deleted() || s.edge_length(e) >= threshold(e)) continue;
+    const double before = current_quality(s, m.halfedge_handle(e, 0));
+    OpenMesh::HalfedgeHandle chosen;
+    double chosen_quality = -1.0;
+    for (int side = 0; side < 2; ++side) {
+      const auto h = m.halfedge_handle(e, side);
+      if (!features_allow(s, h) || !topology_allows(s, h)) continue;
+      const double q = collapse_quality(s, h);
+      if (q < 0 || (q < s.p.min_quality && q <= before)) continue;
+      if (q > chosen_quality) {
+        chosen = h;
+        chosen_quality = q;
+      }
+    }
+    if (!chosen.is_valid()) continue;
+    // The two edges of each removed triangle merge into one: keep the feature data of either.
+    const auto v0 = m.from_vertex_handle(chosen), v1 = m.to_vertex_handle(chosen);
+    std::array<std::pair<OpenMesh::VertexHandle, EdgeData>, 2> merged;
+    int n_merged = 0;
+    for (auto hh : {chosen, m.opposite_halfedge_handle(chosen)}) {
+      if (m.is_boundary(hh)) continue;
+      const auto opp = m.to_vertex_handle(m.next_halfedge_handle(hh));
+      const auto e0 = m.edge_handle(m.find_halfedge(v0, opp));
+      const auto e1 = m.edge_handle(m.find_halfedge(v1, opp));
+      merged[n_merged++] = std::make_pair(opp, s.is_feature(e1) ? s.ed(e1) : s.ed(e0));
+    }
+    m.collapse(chosen);
+    for (int i = 0; i < n_merged; ++i) {
+      const auto hh = m.find_halfedge(v1, merged[i].first);
+      if (hh.is_valid()) s.ed(m.edge_handle(hh)) = merged[i].second;
+    }
+    ++collapses;
+  }
+  return collapses;
+}
+
+}  // namespace acsmesh::remesh_ops

@@ -1,0 +1,92 @@
+// Edge split: every edge longer than the split length in the metric (the boundary length for
+// feature edges) is split at its midpoint moved onto the reference curve or surface, longest
+// first (index order breaks ties, for determinism).
+
+#include <algorithm>
+#include <utility>
+#include <vector>
+
+#include "remesh/remesh_state.hpp"
+
+namespace acsmesh::remesh_ops {
+
+namespace {
+
+// Places the new vertex of edge e: on the edge's curve for a feature edge, else on the surface.
+bool place_split_vertex(const RemeshState& s, OpenMesh::EdgeHandle e, Eigen::Vector3d& q,
+                        VertexData& d) {
+  const auto h = s.mesh.halfedge_handle(e, 0);
+  const auto a = s.mesh.from_vertex_handle(h), b = s.mesh.to_vertex_handle(h);
+  const Eigen::Vector3d mid = 0.5 * (s.pos(a) + s.pos(b));
+  const VertexData &da = s.vd(a), &db = s.vd(b);
+  if (s.is_feature(e)) {
+    const std::uint32_t curve = s.ed(e).curve;
+    if (curve == kNoCurve) return false;
+    const std::uint32_t hint = da.curve == curve ? da.segment : db.curve == curve ? db.segment
+                                                                                  : kNoSegment;
+    const CurveProjection c = s.ref.project_to_curve(curve, mid, hint);
+    q = c.point;
+    Eigen::Vector3d n = da.normal + db.normal;
+    n = n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : da.normal;
+    d = s.make_vertex_data(q, n, c.triangle != kNoTriangle ? c.triangle : da.triangle, curve,
+                           c.segment);
+  } else {
+    const SurfaceProjection sp = s.ref.project_to_surface(mid, da.triangle);
+    q = sp.point;
+    d = s.make_vertex_data(q, sp.normal, sp.triangle, kNoCurve, kNoSegment);
+  }
+  return q.allFinite();
+}
+
+}  // namespace
+
+std::size_t split_long_edges(RemeshState& s) {
+  TriMesh& m = s.mesh;
+  auto threshold = [&](OpenMesh::EdgeHandle e) {
+    return s.is_feature(e) ? s.p.split_length_boundary : s.p.split_length;
+  };
+  std::vector<std::pair<double, int>> queue;
+  for (auto e : m.edges()) {
+    if (m.status(e).deleted()) continue;
+    const double l = s.edge_length(e);
+    if (l > threshold(e)) queue.emplace_back(l, e.idx());
+  }
+  std::sort(queue.begin(), queue.end(), [](const auto& x, const auto& y) {
+    return x.first != y.first ? x.first > y.first : x.second < y.second;
+  });
+  std::size_t splits = 0;
+  for (const auto& [length, index] : queue) {
+    const OpenMesh::EdgeHandle e(index);
+    if (m.status(e).deleted() || s.edge_length(e) <= threshold(e)) continue;
+    Eigen::Vector3d q;
+    VertexData dq;
+    if (!place_split_vertex(s, e, q, dq)) continue;
+    // The triangles the split makes must stay valid against the reference and near the input.
+    bool ok = s.near_input(q, dq.triangle);
+    for (int side = 0; side < 2 && ok; ++side) {
+      const auto h = m.halfedge_handle(e, side);
+      if (m.is_boundary(h)) continue;
+      const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
+      const auto c = m.to_vertex_handle(m.next_halfedge_handle(h));
+      double qa, qb;
+      ok = s.triangle_ok(s.pos(a), q, s.pos(c), s.vd(a), dq, s.vd(c), qa) &&
+           s.triangle_ok(q, s.pos(b), s.pos(c), dq, s.vd(b), s.vd(c), qb) &&
+           s.near_input(0.5 * (q + s.pos(c)), dq.triangle);
+    }
+    if (!ok) continue;
+    const EdgeData ed = s.ed(e);
+    const auto h0 = m.halfedge_handle(e, 0);
+    const auto a = m.from_vertex_handle(h0), b = m.to_vertex_handle(h0);
+    const auto v = m.add_vertex(TriMesh::Point(q.x(), q.y(), q.z()));
+    s.vd(v) = dq;
+    m.split(e, v);
+    for (auto out : m.voh_range(v)) {
+      const auto w = m.to_vertex_handle(out);
+      s.ed(m.edge_handle(out)) = (w == a || w == b) ? ed : EdgeData{};
+    }
+    ++splits;
+  }
+  return splits;
+}
+
+}  // namespace acsmesh::remesh_ops

@@ -1,0 +1,59 @@
+#pragma once
+// Internal state of ReferenceGeometry shared by its surface and curve halves.
+
+#include <array>
+#include <memory>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "acsmesh/quadric_fit.hpp"
+#include "acsmesh/reference_geometry.hpp"
+
+namespace acsmesh {
+
+class TriangleBvh;
+
+
+namespace remesh_ops {
+
+struct Patch {
+  QuadricFit fit;
+  double tolerance = 0.0;  // model units: max distance of the quadric from the input triangles
+  bool ok = false;
+};
+
+struct Curve {
+  std::vector<std::uint32_t> vertices;  // input vertex indices along the chain
+  std::vector<std::uint32_t> segment_triangle;  // an input triangle beside each segment
+  bool closed = false;
+};
+
+}  // namespace remesh_ops
+
+struct ReferenceGeometry::Data {
+  ReferenceOptions options;
+  double diagonal = 0.0;
+  double max_deviation = 0.0;  // options.max_deviation_relative · D
+  // Input triangles.
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+  std::vector<Eigen::Vector3d> triangle_normals;
+  std::vector<std::uint32_t> vertex_triangle_start, vertex_triangles;  // CSR vertex -> triangles
+  std::vector<std::uint32_t> triangle_patch;                          // input polygon of each
+  std::vector<remesh_ops::Patch> patches;
+  std::unique_ptr<TriangleBvh> bvh;  // global closest-point search
+  // Curves.
+  std::vector<remesh_ops::Curve> curves;
+  std::vector<std::uint32_t> edge_curve;    // per triangulated edge
+  std::vector<std::uint32_t> vertex_curve;  // per triangulated vertex (non-corner feature)
+  ReferenceStats stats;
+
+  Data();
+  ~Data();
+  void build_curves(const TriMesh& mesh, const std::vector<std::uint8_t>& edge_flags,
+                    const std::vector<std::uint8_t>& vertex_flags);
+};
+
+}  // namespace acsmesh

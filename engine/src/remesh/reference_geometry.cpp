@@ -1,0 +1,165 @@
+// ReferenceGeometry construction: the input triangles with their adjacency, one quadric patch
+// per input polygon (fitted in parallel, written by index) and the feature curves.
+
+#include "acsmesh/reference_geometry.hpp"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <stdexcept>
+
+#include "acsmesh/control_space.hpp"
+#include "acsmesh/face_neighbourhood.hpp"
+#include "acsmesh/polygon_triangulation.hpp"
+#include "acsmesh/prepared_mesh.hpp"
+#include "acsmesh/triangle_bvh.hpp"
+#include "remesh/reference_data.hpp"
+
+namespace acsmesh {
+
+ReferenceGeometry::Data::Data() = default;
+ReferenceGeometry::Data::~Data() = default;
+
+namespace {
+
+// Fits the patch of polygon f: a quadric over its neighbourhood within the tolerance, with
+// fewer rings when the wider neighbourhood is not one quadric.
+remesh_ops::Patch fit_patch(const PreparedMesh& prepared, const ControlSpace& cs,
+                        const ReferenceOptions& o, double max_deviation,
+                        NeighbourhoodGatherer& gatherer, FaceNeighbourhood& nb,
+                        OpenMesh::FaceHandle f) {
+  remesh_ops::Patch patch;
+  const Eigen::Vector3d normal = to_eigen(prepared.mesh.normal(f));
+  for (int layers = std::max(1, o.patch_layers); layers >= 1; --layers) {
+    NeighbourhoodOptions no;
+    no.layers = layers;
+    no.min_points = 6;
+    no.max_layers = std::max(layers, 3);
+    gatherer.gather(f, no, nb);
+    if (static_cast<int>(nb.faces.size()) > o.max_patch_faces && layers > 1) continue;
+    // The tolerance is a metric length along the normal: convert it to model units here.
+    const double normal_metric =
+        (cs.metric_at(nb.centre).inverse_length_form() * normal.normalized()).norm();
+    double tol = normal_metric > 0 ? o.tolerance / normal_metric : max_deviation;
+    tol = std::min(tol, max_deviation);
+    patch.fit = QuadricFit::fit(nb.points, nb.centre, normal, tol);
+    patch.tolerance = tol;
+    if (patch.fit.ok()) {
+      patch.ok = true;
+      return patch;
+    }
+  }
+  patch.ok = false;
+  return patch;
+}
+
+}  // namespace
+
+ReferenceGeometry::ReferenceGeometry(const PreparedMesh& prepared,
+                                     const TriangulatedMesh& triangles, const ControlSpace& cs,
+                                     const ReferenceOptions& options)
+    : d_(std::make_unique<Data>()) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Data& d = *d_;
+  d.options = options;
+  d.diagonal = prepared.diagonal;
+  d.max_deviation = options.max_deviation_relative * prepared.diagonal;
+  const TriMesh& tm = triangles.mesh;
+  if (triangles.edge_flags.size() != tm.n_edges() ||
+      triangles.vertex_flags.size() != tm.n_vertices() ||
+      triangles.face_polygon.size() != tm.n_faces()) {
+    throw std::invalid_argument("ReferenceGeometry: triangulated mesh flags do not match it");
+  }
+
+  d.points.resize(tm.n_vertices());
+  for (auto v : tm.vertices()) d.points[v.idx()] = to_eigen(tm.point(v));
+  d.triangles.resize(tm.n_faces());
+  d.triangle_normals.resize(tm.n_faces());
+  d.triangle_patch.resize(tm.n_faces());
+  d.vertex_triangle_start.assign(tm.n_vertices() + 1, 0);
+  for (auto f : tm.faces()) {
+    int k = 0;
+    for (auto v : tm.fv_range(f)) {
+      d.triangles[f.idx()][k++] = static_cast<std::uint32_t>(v.idx());
+      ++d.vertex_triangle_start[v.idx() + 1];
+    }
+    const auto& t = d.triangles[f.idx()];
+    const Eigen::Vector3d n =
+        (d.points[t[1]] - d.points[t[0]]).cross(d.points[t[2]] - d.points[t[0]]);
+    d.triangle_normals[f.idx()] = n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : n;
+    d.triangle_patch[f.idx()] = triangles.face_polygon[f.idx()];
+  }
+  for (std::size_t v = 0; v < tm.n_vertices(); ++v) {
+    d.vertex_triangle_start[v + 1] += d.vertex_triangle_start[v];
+  }
+  d.vertex_triangles.resize(d.vertex_triangle_start.back());
+  {
+    std::vector<std::uint32_t> fill(d.vertex_triangle_start.begin(),
+                                    d.vertex_triangle_start.end() - 1);
+    for (std::uint32_t t = 0; t < d.triangles.size(); ++t) {
+      for (std::uint32_t v : d.triangles[t]) d.vertex_triangles[fill[v]++] = t;
+    }
+  }
+
+  d.bvh = std::make_unique<TriangleBvh>(d.points, d.triangles);
+
+  const std::size_t nf = prepared.mesh.n_faces();
+  for (std::uint32_t p : d.triangle_patch) {
+    if (p >= nf) throw std::invalid_argument("ReferenceGeometry: face_polygon out of range");
+  }
+  d.patches.resize(nf);
+  struct Worker {
+    explicit Worker(const PreparedMesh& pm) : gatherer(pm) {}
+    NeighbourhoodGatherer gatherer;
+    FaceNeighbourhood nb;
+  };
+  tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(prepared); });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, 64), [&](const auto& range) {
+    Worker& w = workers.local();
+    for (std::size_t f = range.begin(); f < range.end(); ++f) {
+      d.patches[f] = fit_patch(prepared, cs, options, d.max_deviation, w.gatherer, w.nb,
+                               OpenMesh::FaceHandle(static_cast<int>(f)));
+    }
+  });
+  d.stats.patches = nf;
+  for (const auto& p : d.patches) d.stats.patches_fitted += p.ok ? 1 : 0;
+
+  d.build_curves(tm, triangles.edge_flags, triangles.vertex_flags);
+  d.stats.curves = d.curves.size();
+  for (const auto& c : d.curves) d.stats.closed_curves += c.closed ? 1 : 0;
+  d.stats.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+ReferenceGeometry::~ReferenceGeometry() = default;
+ReferenceGeometry::ReferenceGeometry(ReferenceGeometry&&) noexcept = default;
+ReferenceGeometry& ReferenceGeometry::operator=(ReferenceGeometry&&) noexcept = default;
+
+std::uint32_t ReferenceGeometry::curve_of_input_edge(OpenMesh::EdgeHandle e) const {
+  const auto i = static_cast<std::size_t>(e.idx());
+  return i < d_->edge_curve.size() ? d_->edge_curve[i] : kNoCurve;
+}
+std::uint32_t ReferenceGeometry::curve_of_input_vertex(OpenMesh::VertexHandle v) const {
+  const auto i = static_cast<std::size_t>(v.idx());
+  return i < d_->vertex_curve.size() ? d_->vertex_curve[i] : kNoCurve;
+}
+std::uint32_t ReferenceGeometry::curve_count() const {
+  return static_cast<std::uint32_t>(d_->curves.size());
+}
+bool ReferenceGeometry::curve_is_closed(std::uint32_t curve) const {
+  return d_->curves.at(curve).closed;
+}
+const std::vector<std::uint32_t>& ReferenceGeometry::curve_vertices(std::uint32_t curve) const {
+  return d_->curves.at(curve).vertices;
+}
+std::uint32_t ReferenceGeometry::triangle_count() const {
+  return static_cast<std::uint32_t>(d_->triangles.size());
+}
+Eigen::Vector3d ReferenceGeometry::triangle_normal(std::uint32_t t) const {
+  return d_->triangle_normals.at(t);
+}
+double ReferenceGeometry::diagonal() const { return d_->diagonal; }
+const ReferenceStats& ReferenceGeometry::stats() const { return d_->stats; }
+
+}  // namespace acsmesh

@@ -1,0 +1,91 @@
+// Geometric tests and metric lengths shared by the remeshing operators.
+
+#include "remesh/remesh_state.hpp"
+
+#include <cmath>
+
+namespace acsmesh::remesh_ops {
+
+RemeshState::RemeshState(TriMesh m, const ReferenceGeometry& reference,
+                         const ControlSpace& control, const RemeshParameters& params)
+    : mesh(std::move(m)),
+      ref(reference),
+      cs(control),
+      p(params),
+      cos_max_normal_angle(std::cos(params.max_normal_angle_degrees * M_PI / 180.0)) {
+  mesh.request_vertex_status();
+  mesh.request_edge_status();
+  mesh.request_face_status();
+  mesh.request_face_normals();
+  mesh.add_property(vdata);
+  mesh.add_property(edata);
+}
+
+double RemeshState::edge_length(OpenMesh::EdgeHandle e) const {
+  const auto h = mesh.halfedge_handle(e, 0);
+  const auto a = mesh.from_vertex_handle(h), b = mesh.to_vertex_handle(h);
+  return metric_length(vd(a).tinv, vd(b).tinv, pos(a), pos(b));
+}
+
+double RemeshState::alpha(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                          const Eigen::Vector3d& c, const Eigen::Matrix3d& tmean,
+                          const Eigen::Vector3d& ref_normal) {
+  const Eigen::Vector3d ma = tmean * a, mb = tmean * b, mc = tmean * c;
+  const Eigen::Vector3d cross = (mb - ma).cross(mc - ma);
+  const double sum = (mb - ma).squaredNorm() + (mc - mb).squaredNorm() + (ma - mc).squaredNorm();
+  if (!(sum > 0)) return -1.0;
+  // The sign of the physical triangle against the reference normal decides inversion; T⁻¹ is
+  // SPD so it keeps the orientation.
+  const double sign = (b - a).cross(c - a).dot(ref_normal) >= 0 ? 1.0 : -1.0;
+  return sign * 2.0 * std::sqrt(3.0) * cross.norm() / sum;
+}
+
+bool RemeshState::triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                              const Eigen::Vector3d& c, const VertexData& da,
+                              const VertexData& db, const VertexData& dc, double& quality) const {
+  quality = -1.0;
+  const Eigen::Vector3d n = (b - a).cross(c - a);
+  const double len2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(),
+                                (a - c).squaredNorm()});
+  const double area2 = n.norm();
+  if (!(area2 > 1e-12 * len2) || !(len2 > 0)) return false;
+  Eigen::Vector3d rn = da.normal + db.normal + dc.normal;
+  if (!(rn.norm() > 0)) return false;
+  rn.normalize();
+  if (n.dot(rn) < cos_max_normal_angle * area2) return false;
+  // Every corner's own reference normal must also see the triangle's front side, so that a
+  // triangle spanning a sharp crease cannot fold over it.
+  for (const VertexData* d : {&da, &db, &dc}) {
+    if (n.dot(d->normal) <= 0) return false;
+  }
+  quality = alpha(a, b, c, (da.tinv + db.tinv + dc.tinv) / 3.0, rn);
+  return quality > 0;
+}
+
+double RemeshState::face_alpha(OpenMesh::FaceHandle f) const {
+  auto it = mesh.cfv_iter(f);
+  const auto a = *it, b = *++it, c = *++it;
+  Eigen::Vector3d rn = vd(a).normal + vd(b).normal + vd(c).normal;
+  return alpha(pos(a), pos(b), pos(c), (vd(a).tinv + vd(b).tinv + vd(c).tinv) / 3.0, rn);
+}
+
+bool RemeshState::near_input(const Eigen::Vector3d& q, std::uint32_t hint) const {
+  if (!(p.hausdorff_tolerance > 0)) return true;
+  const SurfaceProjection c = ref.closest_on_input(q, hint);
+  return (c.point - q).norm() <= p.hausdorff_tolerance;
+}
+
+VertexData RemeshState::make_vertex_data(const Eigen::Vector3d& q, const Eigen::Vector3d& normal,
+                                         std::uint32_t triangle, std::uint32_t curve,
+                                         std::uint32_t segment) const {
+  VertexData d;
+  d.tinv = cs.metric_at(q).inverse_length_form();
+  d.normal = normal;
+  d.triangle = triangle;
+  d.curve = curve;
+  d.segment = segment;
+  d.corner = false;
+  return d;
+}
+
+}  // namespace acsmesh::remesh_ops

@@ -1,0 +1,89 @@
+#pragma once
+// Internal state of one remeshing run, shared by the operators (split, collapse, flip,
+// smoothing): the mesh being edited, per-vertex metric and reference data, per-edge feature
+// data, and the geometric tests every operator applies before it changes the mesh.
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <span>
+
+#include "acsmesh/control_space.hpp"
+#include "acsmesh/mesh_types.hpp"
+#include "acsmesh/reference_geometry.hpp"
+#include "acsmesh/remesher.hpp"
+
+namespace acsmesh::remesh_ops {
+
+struct VertexData {
+  Eigen::Matrix3d tinv = Eigen::Matrix3d::Identity();  // T⁻¹ of the metric at the vertex
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();   // reference normal (unit)
+  std::uint32_t triangle = kNoTriangle;                // input triangle under the vertex
+  std::uint32_t curve = kNoCurve;                      // feature curve (non-corner feature)
+  std::uint32_t segment = kNoSegment;                  // segment hint on that curve
+  bool corner = false;                                 // never moves, never removed
+};
+
+struct EdgeData {
+  std::uint8_t flags = 0;  // EdgeFlag bits (boundary / sharp)
+  std::uint32_t curve = kNoCurve;
+};
+
+class RemeshState {
+ public:
+  RemeshState(TriMesh mesh, const ReferenceGeometry& reference, const ControlSpace& cs,
+              const RemeshParameters& p);
+
+  TriMesh mesh;
+  const ReferenceGeometry& ref;
+  const ControlSpace& cs;
+  const RemeshParameters& p;
+  double cos_max_normal_angle;
+  OpenMesh::VPropHandleT<VertexData> vdata;
+  OpenMesh::EPropHandleT<EdgeData> edata;
+
+  VertexData& vd(OpenMesh::VertexHandle v) { return mesh.property(vdata, v); }
+  const VertexData& vd(OpenMesh::VertexHandle v) const { return mesh.property(vdata, v); }
+  EdgeData& ed(OpenMesh::EdgeHandle e) { return mesh.property(edata, e); }
+  const EdgeData& ed(OpenMesh::EdgeHandle e) const { return mesh.property(edata, e); }
+  Eigen::Vector3d pos(OpenMesh::VertexHandle v) const { return to_eigen(mesh.point(v)); }
+
+  bool is_feature(OpenMesh::EdgeHandle e) const { return ed(e).flags != 0; }
+  // Feature vertex: on a curve or a corner (cannot move freely on the surface).
+  bool is_feature(OpenMesh::VertexHandle v) const {
+    return vd(v).corner || vd(v).curve != kNoCurve;
+  }
+
+  // Metric length of segment a-b given the ends' T⁻¹ (mean of the two end lengths).
+  static double metric_length(const Eigen::Matrix3d& ta, const Eigen::Matrix3d& tb,
+                              const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    const Eigen::Vector3d e = b - a;
+    return 0.5 * ((ta * e).norm() + (tb * e).norm());
+  }
+  double edge_length(OpenMesh::EdgeHandle e) const;
+  // Metric quality α = 4√3·A/Σℓ² with the mean T⁻¹ of the corners; signed by the reference
+  // normal (negative when the triangle faces against it).
+  static double alpha(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                      const Eigen::Matrix3d& tmean, const Eigen::Vector3d& ref_normal);
+  // Whether triangle (a,b,c) with these corner data is non-degenerate and within the normal
+  // angle of its reference normal; returns its α in `quality` (−1 when rejected).
+  bool triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                   const VertexData& da, const VertexData& db, const VertexData& dc,
+                   double& quality) const;
+  double face_alpha(OpenMesh::FaceHandle f) const;
+  // Whether p is within the Hausdorff tolerance of the input (always true without one).
+  bool near_input(const Eigen::Vector3d& p, std::uint32_t hint) const;
+  // Vertex data for a point placed on the reference (metric looked up at the point).
+  VertexData make_vertex_data(const Eigen::Vector3d& p, const Eigen::Vector3d& normal,
+                              std::uint32_t triangle, std::uint32_t curve,
+                              std::uint32_t segment) const;
+  // Compacts the mesh (handles change; properties follow).
+  void compact() { mesh.garbage_collection(); }
+};
+
+std::size_t split_long_edges(RemeshState& s);
+std::size_t collapse_short_edges(RemeshState& s);
+std::size_t flip_edges(RemeshState& s);
+std::size_t smooth_vertices(RemeshState& s);
+
+}  // namespace acsmesh::remesh_ops

@@ -1,0 +1,99 @@
+// Tangential smoothing in the metric: each free vertex moves towards the metric-length
+// weighted centroid of its neighbours (long edges pull harder, so metric lengths even out),
+// within its tangent plane, then back onto the reference surface; curve vertices do the same
+// along their curve with their two curve neighbours; corners stay. A move is kept only when
+// every incident triangle stays valid and the worst α does not fall below
+// min(old worst, kQualityFloor). Vertices are visited in index order (Gauss–Seidel), so the
+// result does not depend on threads.
+
+#include <algorithm>
+#include <array>
+#include <vector>
+
+#include "remesh/remesh_state.hpp"
+
+namespace acsmesh::remesh_ops {
+
+namespace {
+
+constexpr double kQualityFloor = 0.4;  // moves may trade quality above this for better lengths
+constexpr double kRelaxation = 0.5;
+
+bool try_move(RemeshState& s, OpenMesh::VertexHandle v, const Eigen::Vector3d& q,
+              const VertexData& dq) {
+  TriMesh& m = s.mesh;
+  if (!s.near_input(q, dq.triangle)) return false;
+  double old_worst = 2.0, new_worst = 2.0;
+  for (auto f : m.vf_range(v)) {
+    old_worst = std::min(old_worst, s.face_alpha(f));
+    std::array<Eigen::Vector3d, 3> ps;
+    std::array<const VertexData*, 3> ds;
+    int k = 0;
+    for (auto w : m.fv_range(f)) {
+      ps[k] = w == v ? q : s.pos(w);
+      ds[k] = w == v ? &dq : &s.vd(w);
+      ++k;
+    }
+    double a;
+    if (!s.triangle_ok(ps[0], ps[1], ps[2], *ds[0], *ds[1], *ds[2], a)) return false;
+    new_worst = std::min(new_worst, a);
+  }
+  if (new_worst < std::min(old_worst, kQualityFloor)) return false;
+  if (s.p.hausdorff_tolerance > 0) {
+    for (auto w : m.vv_range(v)) {
+      if (!s.near_input(0.5 * (q + s.pos(w)), dq.triangle)) return false;
+    }
+  }
+  m.set_point(v, TriMesh::Point(q.x(), q.y(), q.z()));
+  s.vd(v) = dq;
+  return true;
+}
+
+}  // namespace
+
+std::size_t smooth_vertices(RemeshState& s) {
+  TriMesh& m = s.mesh;
+  std::size_t moves = 0;
+  for (auto v : m.vertices()) {
+    if (m.status(v).deleted() || m.is_isolated(v)) continue;
+    const VertexData& d = s.vd(v);
+    if (d.corner) continue;
+    const Eigen::Vector3d p = s.pos(v);
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    double weight = 0;
+    for (auto h : m.voh_range(v)) {
+      if (d.curve != kNoCurve) {
+        // Curve vertices follow their curve neighbours only.
+        const EdgeData& ed = s.ed(m.edge_handle(h));
+        if (ed.flags == 0 || ed.curve != d.curve) continue;
+      }
+      const auto w = m.to_vertex_handle(h);
+      const Eigen::Vector3d pw = s.pos(w);
+      const double l = RemeshState::metric_length(d.tinv, s.vd(w).tinv, p, pw);
+      sum += l * pw;
+      weight += l;
+    }
+    if (!(weight > 0)) continue;
+    // Half a step towards the weighted centroid: the fixed point balances Σ ℓᵢ (qᵢ − p) and the
+    // half step does not overshoot it (a full step would swing between the neighbours).
+    Eigen::Vector3d target = p + kRelaxation * (sum / weight - p);
+    Eigen::Vector3d q;
+    VertexData dq;
+    if (d.curve != kNoCurve) {
+      const CurveProjection c = s.ref.project_to_curve(d.curve, target, d.segment);
+      q = c.point;
+      dq = s.make_vertex_data(q, d.normal, c.triangle != kNoTriangle ? c.triangle : d.triangle,
+                              d.curve, c.segment);
+    } else {
+      target -= d.normal * d.normal.dot(target - p);  // stay in the tangent plane
+      const SurfaceProjection sp = s.ref.project_to_surface(target, d.triangle);
+      q = sp.point;
+      dq = s.make_vertex_data(q, sp.normal, sp.triangle, kNoCurve, kNoSegment);
+    }
+    if (!q.allFinite() || (q - p).squaredNorm() == 0) continue;
+    if (try_move(s, v, q, dq)) ++moves;
+  }
+  return moves;
+}
+
+}  // namespace acsmesh::remesh_ops

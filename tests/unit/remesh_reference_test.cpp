@@ -1,0 +1,130 @@
+// Reference geometry: patch projections stay on the surface they approximate, curves follow
+// the feature chains between corners.
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "prep_test_support.hpp"
+#include "remesh_test_support.hpp"
+#include "surface_meshes.hpp"
+
+namespace acsmesh {
+namespace {
+
+TEST(RemeshReference, SphereProjectionsLandNearTheSphere) {
+  const double r = 1.0;
+  // Level 4: the facets' sagitta (~7e-4) is within the patches' deviation bound 5e-4·D.
+  auto p = testing::uniform_pipeline(testing::icosphere(r, 4), 0.1);
+  const ReferenceGeometry& ref = *p.reference;
+  EXPECT_EQ(ref.stats().curves, 0u);
+  EXPECT_GT(ref.stats().patches_fitted, ref.stats().patches * 9 / 10);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> g(0, 1);
+  std::size_t on_patch = 0;
+  double worst_patch = 0, worst_triangles = 0;
+  for (int i = 0; i < 500; ++i) {
+    Eigen::Vector3d dir(g(rng), g(rng), g(rng));
+    dir.normalize();
+    const Eigen::Vector3d q = dir * (r * 1.02);
+    const SurfaceProjection s = ref.project_to_surface(q);
+    ASSERT_NE(s.triangle, kNoTriangle);
+    EXPECT_NEAR(s.normal.norm(), 1.0, 1e-9);
+    EXPECT_GT(s.normal.dot(dir), 0.9);
+    const SurfaceProjection c = ref.closest_on_input(q);
+    worst_triangles = std::max(worst_triangles, std::abs(c.point.norm() - r));
+    if (s.on_patch) {
+      ++on_patch;
+      worst_patch = std::max(worst_patch, std::abs(s.point.norm() - r));
+    }
+    // Never farther from the input than the deviation bound.
+    EXPECT_LE((s.point - c.point).norm(), 5e-4 * p.prepared.diagonal + 1e-12);
+  }
+  EXPECT_GT(on_patch, 400u);
+  // The quadric patches are closer to the true sphere than the flat input triangles.
+  EXPECT_LT(worst_patch, worst_triangles);
+}
+
+TEST(RemeshReference, LocalSearchFromAHintMatchesTheGlobalSearch) {
+  auto p = testing::uniform_pipeline(testing::icosphere(1.0, 3, 0.2), 0.1);
+  const ReferenceGeometry& ref = *p.reference;
+  std::mt19937_64 rng(3);
+  std::uniform_int_distribution<std::uint32_t> tri(0, ref.triangle_count() - 1);
+  std::normal_distribution<double> g(0, 1);
+  for (int i = 0; i < 300; ++i) {
+    Eigen::Vector3d q(g(rng), g(rng), g(rng));
+    q = q.normalized() * 0.99;
+    const SurfaceProjection global = ref.closest_on_input(q);
+    const SurfaceProjection local = ref.closest_on_input(q, tri(rng));
+    EXPECT_NEAR((local.point - q).norm(), (global.point - q).norm(), 1e-12);
+  }
+}
+
+TEST(RemeshReference, CubeHasTwelveStraightCurves) {
+  auto p = testing::uniform_pipeline(testing::make_cube(), 0.2);
+  const ReferenceGeometry& ref = *p.reference;
+  ASSERT_EQ(ref.curve_count(), 12u);
+  for (std::uint32_t c = 0; c < 12; ++c) {
+    EXPECT_FALSE(ref.curve_is_closed(c));
+    const auto& vs = ref.curve_vertices(c);
+    ASSERT_EQ(vs.size(), 2u);  // corner to corner
+    const Eigen::Vector3d a = to_eigen(p.triangles.mesh.point(OpenMesh::VertexHandle(vs[0])));
+    const Eigen::Vector3d b = to_eigen(p.triangles.mesh.point(OpenMesh::VertexHandle(vs[1])));
+    // A point off the edge projects onto the segment.
+    const Eigen::Vector3d q = 0.3 * a + 0.7 * b + Eigen::Vector3d(0.05, -0.04, 0.03);
+    const CurveProjection cp = ref.project_to_curve(c, q);
+    const double t = (cp.point - a).dot(b - a) / (b - a).squaredNorm();
+    EXPECT_NEAR((a + t * (b - a) - cp.point).norm(), 0.0, 1e-12);
+    EXPECT_GE(t, 0.0);
+    EXPECT_LE(t, 1.0);
+    EXPECT_NEAR(std::abs(cp.tangent.dot((b - a).normalized())), 1.0, 1e-9);
+  }
+  // Every feature edge of the triangulation has a curve; diagonals have none.
+  std::size_t feature = 0;
+  for (auto e : p.triangles.mesh.edges()) {
+    const bool is_feature = (p.triangles.edge_flags[e.idx()] & (kEdgeBoundary | kEdgeSharp)) != 0;
+    EXPECT_EQ(ref.curve_of_input_edge(e) != kNoCurve, is_feature);
+    feature += is_feature ? 1 : 0;
+  }
+  EXPECT_EQ(feature, 12u);
+}
+
+TEST(RemeshReference, CircularBoundaryIsOneClosedCurveFollowedByTheFit) {
+  // Open hemisphere: the equator is one closed boundary loop without corners.
+  const double r = 1.0;
+  auto p = testing::uniform_pipeline(testing::hemisphere(r, 48, 8), 0.1);
+  // The 48-gon's sagitta (2.1e-3) exceeds the default deviation bound (5e-4·D = 1.5e-3): the
+  // default falls back to the polyline, a looser bound lets the fit follow the circle.
+  for (int i = 0; i < 50; ++i) {
+    const double a = 2 * M_PI * (i + 0.5) / 50;
+    const CurveProjection c = p.reference->project_to_curve(0, {std::cos(a), std::sin(a), 0.1});
+    const CurveProjection polyline = p.reference->project_to_curve(0, c.point);
+    EXPECT_LE((c.point - polyline.point).norm(), 5e-4 * p.prepared.diagonal + 1e-12);
+  }
+  ReferenceOptions loose;
+  loose.max_deviation_relative = 0.01;
+  const ReferenceGeometry ref(p.prepared, p.triangles, *p.cs, loose);
+  ASSERT_EQ(ref.curve_count(), 1u);
+  EXPECT_TRUE(ref.curve_is_closed(0));
+  std::size_t on_fit = 0;
+  double worst_fit = 0, worst_polyline = 0;
+  for (int i = 0; i < 200; ++i) {
+    const double a = 2 * M_PI * (i + 0.37) / 200;
+    const Eigen::Vector3d q(1.01 * std::cos(a), 1.01 * std::sin(a), 0.0);
+    const CurveProjection c = ref.project_to_curve(0, q);
+    const double err = std::abs(Eigen::Vector2d(c.point.x(), c.point.y()).norm() - r);
+    if (c.on_fit) {
+      ++on_fit;
+      worst_fit = std::max(worst_fit, err);
+    } else {
+      worst_polyline = std::max(worst_polyline, err);
+    }
+    EXPECT_NEAR(c.point.z(), 0.0, 1e-9);
+  }
+  EXPECT_GT(on_fit, 150u);
+  // The chord sagitta of a 48-gon of radius 1 is 1 − cos(π/48) ≈ 2.1e-3; the fit does better.
+  EXPECT_LT(worst_fit, 1 - std::cos(M_PI / 48));
+}
+
+}  // namespace
+}  // namespace acsmesh
