@@ -111,8 +111,10 @@ inline double signed_volume6(const PolyMesh& mesh) {
   return vol;
 }
 
-// Empty when the halfedge structure is consistent, else the first problem found.
-inline std::string halfedge_problem(const PolyMesh& m) {
+// Empty when the halfedge structure is consistent, else the first problem found (PolyMesh or
+// TriMesh).
+template <typename Mesh>
+std::string halfedge_problem(const Mesh& m) {
   for (auto h : m.halfedges()) {
     const auto n = m.next_halfedge_handle(h);
     if (!n.is_valid()) return "halfedge " + std::to_string(h.idx()) + " has no next";

@@ -1,0 +1,77 @@
+// TriangleBvh build and closest-point query throughput on a ~100k-triangle bumpy torus.
+#include "acsmesh/triangle_bvh.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+namespace {
+
+struct Surface {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+  std::vector<Eigen::Vector3d> queries;
+};
+
+// n×n quads split in two (2n² triangles) on a torus with a ripple, so boxes overlap unevenly.
+const Surface& surface() {
+  static const Surface s = [] {
+    constexpr int n = 224;  // 100 352 triangles
+    Surface out;
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        const double u = 2 * std::numbers::pi * i / n, v = 2 * std::numbers::pi * j / n;
+        const double r = 0.7 + 0.05 * std::sin(7 * u) * std::cos(5 * v);
+        out.points.emplace_back((2 + r * std::cos(v)) * std::cos(u),
+                                (2 + r * std::cos(v)) * std::sin(u), r * std::sin(v));
+      }
+    }
+    const auto id = [&](int i, int j) { return std::uint32_t((i % n) * n + (j % n)); };
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        out.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+        out.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+      }
+    }
+    // Queries near the surface (as the remesher and the Hausdorff sampler ask) and in the box.
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> d(-3.2, 3.2);
+    std::normal_distribution<double> g(0, 0.02);
+    for (int k = 0; k < 4096; ++k) {
+      if (k % 4 == 0) {
+        out.queries.emplace_back(d(rng), d(rng), 0.3 * d(rng));
+      } else {
+        const auto& p = out.points[(k * 7919) % out.points.size()];
+        out.queries.push_back(p + Eigen::Vector3d(g(rng), g(rng), g(rng)));
+      }
+    }
+    return out;
+  }();
+  return s;
+}
+
+void BM_TriangleBvhBuild(benchmark::State& state) {
+  const Surface& s = surface();
+  for (auto _ : state) {
+    acsmesh::TriangleBvh bvh(s.points, s.triangles);
+    benchmark::DoNotOptimize(bvh.node_count());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(s.triangles.size()));
+}
+BENCHMARK(BM_TriangleBvhBuild)->Unit(benchmark::kMillisecond);
+
+void BM_TriangleBvhQuery(benchmark::State& state) {
+  const Surface& s = surface();
+  const acsmesh::TriangleBvh bvh(s.points, s.triangles);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(bvh.closest_point(s.queries[i++ & 4095]));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_TriangleBvhQuery);
+
+}  // namespace

@@ -1,0 +1,85 @@
+#pragma once
+// TriangleBvh: a bounding-volume hierarchy over a triangle set for exact closest-point queries
+// (projection fallback of the remesher, Hausdorff distances of the quality report).
+// Built once by median splits over triangle centroids into a flat node array; queries are const
+// and thread-safe (each call keeps its own traversal stack).
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "acsmesh/mesh_types.hpp"
+
+namespace acsmesh {
+
+// Closest point on a triangle set.
+struct SurfacePoint {
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  // the point on the surface
+  std::uint32_t triangle = 0;                       // index of the triangle it lies on
+  double squared_distance = 0;                      // to the query
+  // Barycentric coordinates of point in triangle(triangle) (sum 1, each in [0, 1]).
+  Eigen::Vector3d barycentric = Eigen::Vector3d(1, 0, 0);
+};
+
+// Exact closest point of p on the triangle (a, b, c); never NaN for zero-area triangles.
+SurfacePoint closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                       const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+
+class TriangleBvh {
+ public:
+  TriangleBvh() = default;
+  // Triangles index points; precondition: every index < points.size().
+  TriangleBvh(std::vector<Eigen::Vector3d> points,
+              std::vector<std::array<std::uint32_t, 3>> triangles);
+  // All vertices of mesh (same indices) and its non-deleted faces; source_face() maps back.
+  explicit TriangleBvh(const TriMesh& mesh);
+
+  // Exact closest point on the triangle set; precondition !empty().
+  SurfacePoint closest_point(const Eigen::Vector3d& p) const;
+  // As closest_point, but only looks for points closer than sqrt(max_squared_distance);
+  // returns false (and leaves out untouched) when there is none.
+  bool closest_point_within(const Eigen::Vector3d& p, double max_squared_distance,
+                            SurfacePoint& out) const;
+
+  // True when there is no triangle.
+  bool empty() const { return triangles_.empty(); }
+  // Number of triangles.
+  std::size_t triangle_count() const { return triangles_.size(); }
+  // Vertex indices of triangle t (in the constructor's order).
+  const std::array<std::uint32_t, 3>& triangle(std::size_t t) const { return triangles_[t]; }
+  // Point i.
+  const Eigen::Vector3d& point(std::size_t i) const { return points_[i]; }
+  // Number of points.
+  std::size_t point_count() const { return points_.size(); }
+  // Face index in the source TriMesh of triangle t (t itself for the vector constructor).
+  std::uint32_t source_face(std::size_t t) const {
+    return source_face_.empty() ? static_cast<std::uint32_t>(t) : source_face_[t];
+  }
+  // Number of nodes of the hierarchy (for tests and statistics).
+  std::size_t node_count() const { return nodes_.size(); }
+
+ private:
+  struct Node {
+    Eigen::Vector3d lo, hi;
+    // Leaf: first leaf-order triangle and count (> 0). Inner: count = 0, first = right child
+    // (the left child is the next node).
+    std::uint32_t first = 0, count = 0;
+  };
+  // One triangle in leaf order, corners copied for cache-friendly leaf tests.
+  struct LeafTriangle {
+    Eigen::Vector3d a, b, c;
+    std::uint32_t id;
+  };
+  void build();
+
+  std::vector<Eigen::Vector3d> points_;
+  std::vector<std::array<std::uint32_t, 3>> triangles_;
+  std::vector<std::uint32_t> source_face_;
+  std::vector<Node> nodes_;
+  std::vector<LeafTriangle> leaf_triangles_;
+};
+
+}  // namespace acsmesh

@@ -1,0 +1,242 @@
+#include "acsmesh/triangle_bvh.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <limits>
+#include <numeric>
+#include <utility>
+
+namespace acsmesh {
+namespace {
+
+constexpr std::uint32_t kLeafSize = 4;
+
+// Closest point on segment [a, b] with its parameter; a zero-length segment gives a.
+double closest_on_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                          const Eigen::Vector3d& b, double& t) {
+  const Eigen::Vector3d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).squaredNorm();
+}
+
+// Zero-area (or nearly collinear) triangles: the nearest of the three edges. The barycentric
+// regions below divide by |ab × ac|², which vanishes here.
+SurfacePoint closest_on_degenerate(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                   const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  double t0, t1, t2;
+  const double d0 = closest_on_segment(p, a, b, t0);
+  const double d1 = closest_on_segment(p, b, c, t1);
+  const double d2 = closest_on_segment(p, c, a, t2);
+  SurfacePoint s;
+  if (d0 <= d1 && d0 <= d2) {
+    s.barycentric = {1 - t0, t0, 0};
+  } else if (d1 <= d2) {
+    s.barycentric = {0, 1 - t1, t1};
+  } else {
+    s.barycentric = {t2, 0, 1 - t2};
+  }
+  s.point = s.barycentric[0] * a + s.barycentric[1] * b + s.barycentric[2] * c;
+  s.squared_distance = (s.point - p).squaredNorm();
+  return s;
+}
+
+double box_squared_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& lo,
+                            const Eigen::Vector3d& hi) {
+  const Eigen::Vector3d d = (lo - p).cwiseMax(p - hi).cwiseMax(0.0);
+  return d.squaredNorm();
+}
+
+}  // namespace
+
+SurfacePoint closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                       const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a;
+  const double n2 = ab.cross(ac).squaredNorm();
+  // Relative test: below this the region denominators lose all precision.
+  if (!(n2 > 1e-24 * ab.squaredNorm() * ac.squaredNorm())) {
+    return closest_on_degenerate(p, a, b, c);
+  }
+  // Voronoi regions of the corners, then the edges, then the interior (all denominators are
+  // squared edge lengths or n2, positive here).
+  SurfacePoint s;
+  const Eigen::Vector3d ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  const double vc = d1 * d4 - d3 * d2;
+  const double vb = d5 * d2 - d1 * d6;
+  const double va = d3 * d6 - d5 * d4;
+  if (d1 <= 0 && d2 <= 0) {
+    s.barycentric = {1, 0, 0};
+  } else if (d3 >= 0 && d4 <= d3) {
+    s.barycentric = {0, 1, 0};
+  } else if (d6 >= 0 && d5 <= d6) {
+    s.barycentric = {0, 0, 1};
+  } else if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    const double t = d1 / (d1 - d3);
+    s.barycentric = {1 - t, t, 0};
+  } else if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    const double t = d2 / (d2 - d6);
+    s.barycentric = {1 - t, 0, t};
+  } else if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    const double t = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    s.barycentric = {0, 1 - t, t};
+  } else {
+    const double inv = 1.0 / (va + vb + vc);
+    const double v = vb * inv, w = vc * inv;
+    s.barycentric = {1 - v - w, v, w};
+  }
+  s.point = s.barycentric[0] * a + s.barycentric[1] * b + s.barycentric[2] * c;
+  s.squared_distance = (s.point - p).squaredNorm();
+  return s;
+}
+
+TriangleBvh::TriangleBvh(std::vector<Eigen::Vector3d> points,
+                         std::vector<std::array<std::uint32_t, 3>> triangles)
+    : points_(std::move(points)), triangles_(std::move(triangles)) {
+  build();
+}
+
+TriangleBvh::TriangleBvh(const TriMesh& mesh) {
+  points_.reserve(mesh.n_vertices());
+  for (std::size_t i = 0; i < mesh.n_vertices(); ++i) {
+    points_.push_back(to_eigen(mesh.point(OpenMesh::VertexHandle(static_cast<int>(i)))));
+  }
+  triangles_.reserve(mesh.n_faces());
+  source_face_.reserve(mesh.n_faces());
+  for (auto f : mesh.all_faces()) {
+    if (mesh.status(f).deleted()) continue;
+    std::array<std::uint32_t, 3> t{};
+    int k = 0;
+    for (auto v : mesh.fv_range(f)) {
+      if (k < 3) t[k] = static_cast<std::uint32_t>(v.idx());
+      ++k;
+    }
+    if (k != 3) continue;  // not a triangle (cannot happen in a TriMesh)
+    triangles_.push_back(t);
+    source_face_.push_back(static_cast<std::uint32_t>(f.idx()));
+  }
+  build();
+}
+
+void TriangleBvh::build() {
+  const std::size_t n = triangles_.size();
+  nodes_.clear();
+  leaf_triangles_.clear();
+  if (n == 0) return;
+  std::vector<Eigen::Vector3d> centroid(n), lo(n), hi(n);
+  for (std::size_t t = 0; t < n; ++t) {
+    const auto& a = points_[triangles_[t][0]];
+    const auto& b = points_[triangles_[t][1]];
+    const auto& c = points_[triangles_[t][2]];
+    lo[t] = a.cwiseMin(b).cwiseMin(c);
+    hi[t] = a.cwiseMax(b).cwiseMax(c);
+    centroid[t] = (a + b + c) / 3.0;
+  }
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  // A median split halves the range, so about 2n/kLeafSize nodes suffice.
+  nodes_.reserve(2 * (n / kLeafSize + 1));
+
+  // Iterative construction (explicit stack of ranges) in depth-first order: the left child of
+  // a node is the node right after it, the right child's index is patched in once known.
+  struct Task {
+    std::uint32_t begin, end, parent;  // parent = node whose `first` receives this index
+  };
+  constexpr std::uint32_t kNoParent = std::numeric_limits<std::uint32_t>::max();
+  std::vector<Task> tasks{{0, static_cast<std::uint32_t>(n), kNoParent}};
+  while (!tasks.empty()) {
+    const Task task = tasks.back();
+    tasks.pop_back();
+    const std::uint32_t index = static_cast<std::uint32_t>(nodes_.size());
+    if (task.parent != kNoParent) nodes_[task.parent].first = index;
+    Node node;
+    node.lo = lo[order[task.begin]];
+    node.hi = hi[order[task.begin]];
+    Eigen::Vector3d clo = centroid[order[task.begin]], chi = clo;
+    for (std::uint32_t i = task.begin + 1; i < task.end; ++i) {
+      node.lo = node.lo.cwiseMin(lo[order[i]]);
+      node.hi = node.hi.cwiseMax(hi[order[i]]);
+      clo = clo.cwiseMin(centroid[order[i]]);
+      chi = chi.cwiseMax(centroid[order[i]]);
+    }
+    const std::uint32_t count = task.end - task.begin;
+    if (count <= kLeafSize) {
+      node.first = static_cast<std::uint32_t>(leaf_triangles_.size());
+      node.count = count;
+      for (std::uint32_t i = task.begin; i < task.end; ++i) {
+        const auto& t = triangles_[order[i]];
+        leaf_triangles_.push_back({points_[t[0]], points_[t[1]], points_[t[2]], order[i]});
+      }
+      nodes_.push_back(node);
+      continue;
+    }
+    int axis = 0;
+    (chi - clo).maxCoeff(&axis);
+    const std::uint32_t mid = task.begin + count / 2;
+    std::nth_element(
+        order.begin() + task.begin, order.begin() + mid, order.begin() + task.end,
+        [&](std::uint32_t x, std::uint32_t y) { return centroid[x][axis] < centroid[y][axis]; });
+    nodes_.push_back(node);
+    // Right pushed first so that the left child is built next, right after its parent.
+    tasks.push_back({mid, task.end, index});
+    tasks.push_back({task.begin, mid, kNoParent});
+  }
+}
+
+SurfacePoint TriangleBvh::closest_point(const Eigen::Vector3d& p) const {
+  assert(!empty());
+  SurfacePoint best;
+  closest_point_within(p, std::numeric_limits<double>::infinity(), best);
+  return best;
+}
+
+bool TriangleBvh::closest_point_within(const Eigen::Vector3d& p, double max_squared_distance,
+                                       SurfacePoint& out) const {
+  if (nodes_.empty()) return false;
+  double best = max_squared_distance;
+  bool found = false;
+  // Depth is at most log2(n) + 1 for median splits; two entries per level.
+  struct Entry {
+    std::uint32_t node;
+    double distance;
+  };
+  Entry stack[128];
+  int top = 0;
+  stack[top++] = {0, box_squared_distance(p, nodes_[0].lo, nodes_[0].hi)};
+  while (top > 0) {
+    const Entry e = stack[--top];
+    if (e.distance >= best) continue;
+    const Node& node = nodes_[e.node];
+    if (node.count > 0) {
+      for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
+        const LeafTriangle& t = leaf_triangles_[i];
+        SurfacePoint s = closest_point_on_triangle(p, t.a, t.b, t.c);
+        if (s.squared_distance < best) {
+          best = s.squared_distance;
+          s.triangle = t.id;
+          out = s;
+          found = true;
+        }
+      }
+      continue;
+    }
+    const std::uint32_t left = e.node + 1, right = node.first;
+    const double dl = box_squared_distance(p, nodes_[left].lo, nodes_[left].hi);
+    const double dr = box_squared_distance(p, nodes_[right].lo, nodes_[right].hi);
+    // Nearer child on top of the stack, so it is searched first and tightens `best`.
+    if (dl <= dr) {
+      stack[top++] = {right, dr};
+      stack[top++] = {left, dl};
+    } else {
+      stack[top++] = {left, dl};
+      stack[top++] = {right, dr};
+    }
+  }
+  return found;
+}
+
+}  // namespace acsmesh

@@ -1,0 +1,192 @@
+// TriangleBvh: exact closest points against brute force, degenerate triangles, TriMesh input.
+
+#include "acsmesh/triangle_bvh.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <thread>
+
+#include "prep_test_support.hpp"
+#include "surface_meshes.hpp"
+
+namespace acsmesh {
+namespace {
+
+struct TriangleSet {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+};
+
+TriangleSet from_soup(const PolygonSoup& soup) {
+  TriangleSet s{soup.points, {}};
+  for (std::size_t f = 0; f < soup.num_faces(); ++f) {
+    auto c = soup.face(f);
+    for (std::size_t i = 1; i + 1 < c.size(); ++i) s.triangles.push_back({c[0], c[i], c[i + 1]});
+  }
+  return s;
+}
+
+// Brute force over every triangle.
+double brute_force_squared(const TriangleSet& s, const Eigen::Vector3d& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& t : s.triangles) {
+    best =
+        std::min(best, closest_point_on_triangle(p, s.points[t[0]], s.points[t[1]], s.points[t[2]])
+                           .squared_distance);
+  }
+  return best;
+}
+
+// Random query points in the box grown by half its diagonal (inside and outside the surface).
+std::vector<Eigen::Vector3d> random_queries(const TriangleSet& s, int n, std::uint64_t seed) {
+  Eigen::AlignedBox3d box;
+  for (const auto& p : s.points) box.extend(p);
+  const Eigen::Vector3d grow = Eigen::Vector3d::Constant(0.5 * box.diagonal().norm());
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<Eigen::Vector3d> q;
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3d r(u(rng), u(rng), u(rng));
+    q.push_back((box.min() - grow) + r.cwiseProduct(box.sizes() + 2 * grow));
+  }
+  return q;
+}
+
+void expect_matches_brute_force(const TriangleSet& s, int queries) {
+  const TriangleBvh bvh(s.points, s.triangles);
+  ASSERT_EQ(bvh.triangle_count(), s.triangles.size());
+  for (const auto& p : random_queries(s, queries, 7)) {
+    const SurfacePoint sp = bvh.closest_point(p);
+    const double expected = brute_force_squared(s, p);
+    EXPECT_NEAR(sp.squared_distance, expected, 1e-12 * (1 + expected));
+    // The reported point lies on the reported triangle and is at the reported distance.
+    const auto& t = bvh.triangle(sp.triangle);
+    const SurfacePoint on =
+        closest_point_on_triangle(sp.point, bvh.point(t[0]), bvh.point(t[1]), bvh.point(t[2]));
+    EXPECT_LT(on.squared_distance, 1e-20 * (1 + expected));
+    EXPECT_NEAR((sp.point - p).squaredNorm(), sp.squared_distance, 1e-12 * (1 + expected));
+    EXPECT_NEAR(sp.barycentric.sum(), 1.0, 1e-12);
+  }
+}
+
+TEST(TriangleBvh, MatchesBruteForceOnIcosphere) {
+  expect_matches_brute_force(from_soup(testing::icosphere(2.0, 3, 0.2)), 500);
+}
+
+TEST(TriangleBvh, MatchesBruteForceOnFandisk) {
+  expect_matches_brute_force(
+      from_soup(testing::load_off_for_test(testing::data_path("fandisk.off"))), 300);
+}
+
+TEST(TriangleBvh, PointsOnTheSurfaceHaveZeroDistance) {
+  const TriangleSet s = from_soup(testing::icosphere(1.0, 2));
+  const TriangleBvh bvh(s.points, s.triangles);
+  for (std::size_t t = 0; t < s.triangles.size(); ++t) {
+    const auto& tri = s.triangles[t];
+    const Eigen::Vector3d c = (s.points[tri[0]] + s.points[tri[1]] + s.points[tri[2]]) / 3.0;
+    const SurfacePoint sp = bvh.closest_point(c);
+    EXPECT_LT(sp.squared_distance, 1e-24);
+    EXPECT_EQ(sp.triangle, t);  // a centroid is interior to exactly one triangle
+  }
+}
+
+TEST(TriangleBvh, RegionsOfOneTriangle) {
+  const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
+  // Above the interior: the foot of the perpendicular.
+  SurfacePoint s = closest_point_on_triangle({0.25, 0.25, 2}, a, b, c);
+  EXPECT_NEAR((s.point - Eigen::Vector3d(0.25, 0.25, 0)).norm(), 0, 1e-15);
+  EXPECT_NEAR(s.squared_distance, 4, 1e-14);
+  // Beyond corner b.
+  s = closest_point_on_triangle({2, -1, 0}, a, b, c);
+  EXPECT_NEAR((s.point - b).norm(), 0, 1e-15);
+  EXPECT_NEAR(s.barycentric[1], 1, 1e-15);
+  // Beyond the hypotenuse: its midpoint.
+  s = closest_point_on_triangle({1, 1, 0}, a, b, c);
+  EXPECT_NEAR((s.point - Eigen::Vector3d(0.5, 0.5, 0)).norm(), 0, 1e-15);
+  EXPECT_NEAR(s.squared_distance, 0.5, 1e-15);
+}
+
+TEST(TriangleBvh, DegenerateTrianglesGiveNoNaN) {
+  // Zero area (one point repeated), collinear, and all three corners equal.
+  TriangleSet s;
+  s.points = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 0, 0}, {5, 5, 5}, {0, 3, 0}};
+  s.triangles = {{0, 1, 2}, {0, 3, 1}, {4, 4, 4}, {5, 5, 0}};
+  const TriangleBvh bvh(s.points, s.triangles);
+  for (const auto& p : random_queries(s, 300, 3)) {
+    const SurfacePoint sp = bvh.closest_point(p);
+    ASSERT_TRUE(std::isfinite(sp.squared_distance));
+    ASSERT_TRUE(sp.point.allFinite());
+    ASSERT_TRUE(sp.barycentric.allFinite());
+    EXPECT_NEAR(sp.squared_distance, brute_force_squared(s, p), 1e-12);
+  }
+  // The collinear triangle alone: distance to the segment [0, 2] on the x axis.
+  const SurfacePoint sp =
+      closest_point_on_triangle({1.5, 2, 0}, s.points[0], s.points[1], s.points[2]);
+  EXPECT_NEAR(sp.squared_distance, 4, 1e-14);
+  EXPECT_NEAR(sp.point.x(), 1.5, 1e-14);
+}
+
+TEST(TriangleBvh, FromTriMeshSkipsDeletedFaces) {
+  const PolygonSoup soup = testing::icosphere(1.0, 1);
+  TriMesh mesh;
+  for (const auto& p : soup.points) mesh.add_vertex({p.x(), p.y(), p.z()});
+  for (std::size_t f = 0; f < soup.num_faces(); ++f) {
+    auto c = soup.face(f);
+    mesh.add_face(OpenMesh::VertexHandle(c[0]), OpenMesh::VertexHandle(c[1]),
+                  OpenMesh::VertexHandle(c[2]));
+  }
+  const OpenMesh::FaceHandle removed(5);
+  const auto fv = mesh.fv_range(removed);
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (auto v : fv) centroid += to_eigen(mesh.point(v)) / 3.0;
+  mesh.delete_face(removed, false);  // keep the vertices: indices stay valid
+
+  const TriangleBvh bvh(mesh);
+  EXPECT_EQ(bvh.triangle_count(), soup.num_faces() - 1);
+  EXPECT_EQ(bvh.point_count(), soup.points.size());
+  const SurfacePoint sp = bvh.closest_point(centroid);
+  EXPECT_GT(sp.squared_distance, 1e-6);  // the hole is gone from the surface
+  EXPECT_NE(bvh.source_face(sp.triangle), 5u);
+  for (std::size_t t = 0; t < bvh.triangle_count(); ++t) {
+    EXPECT_FALSE(mesh.status(OpenMesh::FaceHandle(bvh.source_face(t))).deleted());
+  }
+}
+
+TEST(TriangleBvh, WithinRadiusAndConcurrentQueries) {
+  const TriangleSet s = from_soup(testing::icosphere(1.0, 3));
+  const TriangleBvh bvh(s.points, s.triangles);
+  SurfacePoint out;
+  EXPECT_FALSE(bvh.closest_point_within({3, 0, 0}, 1.0, out));  // distance 2 > 1
+  ASSERT_TRUE(bvh.closest_point_within({3, 0, 0}, 4.5, out));
+  EXPECT_NEAR(std::sqrt(out.squared_distance), 2.0, 1e-9);
+
+  // Four threads querying the same BVH agree with a sequential run.
+  const auto queries = random_queries(s, 400, 11);
+  std::vector<double> sequential(queries.size()), parallel(queries.size());
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    sequential[i] = bvh.closest_point(queries[i]).squared_distance;
+  }
+  std::vector<std::thread> threads;
+  for (int k = 0; k < 4; ++k) {
+    threads.emplace_back([&, k] {
+      for (std::size_t i = k; i < queries.size(); i += 4) {
+        parallel[i] = bvh.closest_point(queries[i]).squared_distance;
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(sequential, parallel);
+}
+
+TEST(TriangleBvh, EmptySet) {
+  const TriangleBvh bvh;
+  EXPECT_TRUE(bvh.empty());
+  SurfacePoint out;
+  EXPECT_FALSE(bvh.closest_point_within({0, 0, 0}, 1e300, out));
+}
+
+}  // namespace
+}  // namespace acsmesh
