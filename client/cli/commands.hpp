@@ -13,5 +13,6 @@ void register_generate_command(CLI::App& app, int& exit_code);
 void register_eval_command(CLI::App& app, int& exit_code);
 void register_control_space_command(CLI::App& app, int& exit_code);
 void register_render_command(CLI::App& app, int& exit_code);
+void register_remesh_command(CLI::App& app, int& exit_code);
 
 }  // namespace acsmesh::cli

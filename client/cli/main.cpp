@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   acsmesh::cli::register_generate_command(app, exit_code);
   acsmesh::cli::register_eval_command(app, exit_code);
   acsmesh::cli::register_control_space_command(app, exit_code);
+  acsmesh::cli::register_remesh_command(app, exit_code);
   acsmesh::cli::register_render_command(app, exit_code);
 
   try {

@@ -1,0 +1,77 @@
+// End-to-end timing of the whole remeshing pipeline on real meshes: seconds per stage, peak
+// memory, output triangles per second and the measured quality (exact two-sided Hausdorff),
+// one process per run so that peak memory is the run's own. With --hausdorff 1e-3 its rows
+// compare with the mmgs rows of ../shared/research/peer-baselines.md (also printed).
+// Usage: bench_remesh_pipeline [--hausdorff TOL] [--threads N] [--samples N] FILE
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "acsmesh/mesh_io.hpp"
+#include "acsmesh/remesh_pipeline.hpp"
+
+namespace {
+
+double peak_rss_mb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+// The mmgs rows of peer-baselines.md (mmgs -hausd 1e-3·D, one core): time, MB, triangles, H/D.
+struct PeerRow {
+  double seconds, megabytes, triangles, hausdorff_percent;
+};
+const std::map<std::string, PeerRow> kMmgs = {
+    {"fandisk.off", {0.57, 106, 4922, 0.106}},
+    {"bunny.off", {1.78, 112, 44950, 0.272}},
+    {"camelhead.off", {0.75, 117, 19654, 0.192}},
+    {"bunny_loop2.ply", {9.56, 252, 30002, 0.192}},
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Times the whole remeshing pipeline on one mesh"};
+  std::string file;
+  acsmesh::PipelineParameters p;
+  app.add_option("file", file, "Mesh file")->required();
+  app.add_option("--hausdorff", p.hausdorff, "Tolerance relative to D (0 = off)");
+  app.add_option("--threads", p.threads, "Worker threads (0 = all)");
+  app.add_option("--samples", p.quality.hausdorff_samples, "Hausdorff samples per side");
+  CLI11_PARSE(app, argc, argv);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  acsmesh::PipelineOutput out = acsmesh::run_remesh_pipeline(acsmesh::read_mesh_file(file), p);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto& q = out.outcome.quality;
+  const std::size_t triangles = out.outcome.result.mesh.n_faces();
+  double pipeline = 0.0, quality = 0.0;
+  std::printf("%s (%zu input faces), hausdorff tolerance %g·D\n", file.c_str(),
+              out.prepared.mesh.n_faces(), p.hausdorff);
+  for (const auto& [stage, seconds] : out.outcome.quality.stage_seconds) {
+    std::printf("  %-14s %8.3f s\n", stage.c_str(), seconds);
+    (stage == "quality" ? quality : pipeline) += seconds;
+  }
+  std::printf("  pipeline (without quality) %.3f s, wall incl. reading %.3f s, peak %.0f MB\n",
+              pipeline, wall - quality, peak_rss_mb());
+  std::printf("  output %zu triangles, %.0f triangles/s; Hausdorff %.3f %% of D (%zu + %zu samples)\n",
+              triangles, triangles / pipeline, 100.0 * q.hausdorff,
+              q.samples_forward, q.samples_backward);
+  const std::string name = file.substr(file.find_last_of('/') + 1);
+  if (auto it = kMmgs.find(name); it != kMmgs.end()) {
+    const PeerRow& m = it->second;
+    std::printf(
+        "  vs mmgs -hausd 1e-3: triangles %.0f (ours/mmgs %.2f), Hausdorff %.3f %% (ours %.3f %%), "
+        "time %.2f s (ours/mmgs %.2f), memory %.0f MB (ours/mmgs %.2f)\n",
+        m.triangles, triangles / m.triangles, m.hausdorff_percent, 100.0 * q.hausdorff,
+        m.seconds, (wall - quality) / m.seconds, m.megabytes, peak_rss_mb() / m.megabytes);
+  }
+  return 0;
+}

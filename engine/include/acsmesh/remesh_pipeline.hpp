@@ -1,0 +1,83 @@
+#pragma once
+// The whole remeshing pipeline of paper §2 as one call: prepare the polygonal input, measure
+// metric sources, build the adaptive control space, build the local reference surfaces and
+// curves, triangulate the polygons, remesh in the control space's metric and measure the result.
+// The CLI's in-process mode and the service's Remesh call both run these stages.
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "acsmesh/control_space.hpp"
+#include "acsmesh/polygon_soup.hpp"
+#include "acsmesh/polygon_triangulation.hpp"
+#include "acsmesh/prepared_mesh.hpp"
+#include "acsmesh/quality_report.hpp"
+#include "acsmesh/remesher.hpp"
+#include "acsmesh/source_generation.hpp"
+
+namespace acsmesh {
+
+// Every parameter of the paper plus the Hausdorff tolerance. Lengths marked "× D" are relative
+// to the bounding-box diagonal D of the prepared input.
+struct PipelineParameters {
+  double h_min = 1e-4;           // × D: smallest requested edge length
+  double h_max = 0.5;            // × D: largest requested edge length
+  double curvature_ratio = 0.15;  // γc: edge length per curvature radius
+  double max_anisotropy = 2.0;    // γa: largest ratio of sizes in one metric
+  double gradation = 2.0;         // β: size ratio per unit metric length
+  int layers = 2;                 // rings of faces around a face for its quadric fit
+  double sharp_angle_degrees = 60.0;
+  BuildMethod method = BuildMethod::kIntersection;
+  ReuseMode reuse = ReuseMode::kFaceOnly;
+  // × D; 0 = off. When set, sizes are bounded by the chord error √(8·TOL·D/κ) along each
+  // principal direction and the remesher's Hausdorff guard uses the same distance.
+  double hausdorff = 0.0;
+  RemeshParameters remesh;
+  bool measure_quality = true;
+  QualityOptions quality;
+  int threads = 0;  // 0 = every available core; the output does not depend on it
+
+  // Throws InputError(kInvalidParameter) naming the parameter.
+  void validate() const;
+};
+
+// Stages in the order they run; names as reported in progress events and stage times.
+enum class PipelineStage { kPrepare, kSources, kControlSpace, kTriangulate, kReference, kRemesh,
+                           kQuality };
+const char* to_string(PipelineStage stage);
+
+// Called with the running stage and its fraction done; returning false cancels the run, which
+// then throws RemeshCancelled (acsmesh/remesher.hpp).
+using PipelineProgress = std::function<bool(PipelineStage, double)>;
+
+struct RemeshOutcome {
+  RemeshResult result;
+  QualityReport quality;  // empty unless measure_quality; its stage_seconds are filled always
+};
+
+struct PipelineOutput {
+  PreparedMesh prepared;
+  std::unique_ptr<ControlSpace> control_space;
+  RemeshOutcome outcome;
+};
+
+// The control-space stages: metric sources of prepared and the octree built from them.
+std::unique_ptr<ControlSpace> build_control_space(const PreparedMesh& prepared,
+                                                  const PipelineParameters& parameters,
+                                                  std::vector<std::pair<std::string, double>>*
+                                                      stage_seconds = nullptr);
+
+// The stages after the control space: triangulate, reference geometry, remesh, quality.
+RemeshOutcome remesh_with_control_space(const PreparedMesh& prepared,
+                                        const ControlSpace& control_space,
+                                        const PipelineParameters& parameters,
+                                        const PipelineProgress& progress = {});
+
+// All stages from a polygon soup.
+PipelineOutput run_remesh_pipeline(PolygonSoup soup, const PipelineParameters& parameters,
+                                   const PipelineProgress& progress = {});
+
+}  // namespace acsmesh

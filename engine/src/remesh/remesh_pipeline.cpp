@@ -1,0 +1,199 @@
+#include "acsmesh/remesh_pipeline.hpp"
+
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <set>
+#include <string>
+
+#include "acsmesh/input_error.hpp"
+#include "acsmesh/octree_control_space.hpp"
+#include "acsmesh/reference_geometry.hpp"
+
+namespace acsmesh {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using StageTimes = std::vector<std::pair<std::string, double>>;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+void bad_parameter(const char* name, const std::string& why) {
+  throw InputError(InputError::Kind::kInvalidParameter, "remesh parameters", name, why);
+}
+
+bool finite_in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
+
+// Reports stage progress and turns a "stop" answer into RemeshCancelled.
+class StageReporter {
+ public:
+  explicit StageReporter(const PipelineProgress& progress) : progress_(progress) {}
+  void report(PipelineStage stage, double fraction) const {
+    if (progress_ && !progress_(stage, fraction)) throw RemeshCancelled();
+  }
+
+ private:
+  const PipelineProgress& progress_;
+};
+
+// Limits TBB's workers for the duration of a run when the caller asked for a thread count.
+std::optional<tbb::global_control> thread_limit(int threads) {
+  if (threads <= 0) return std::nullopt;
+  return std::optional<tbb::global_control>(std::in_place,
+                                            tbb::global_control::max_allowed_parallelism,
+                                            static_cast<std::size_t>(threads));
+}
+
+// Feature counts of the quality report: input feature edges and corners, output feature edges,
+// and the input corners found at exactly the same place among the output's corners.
+void count_features(const PreparedMesh& prepared, const RemeshResult& result,
+                    QualityReport& report) {
+  auto key = [](const OpenMesh::Vec3d& p) { return std::array<double, 3>{p[0], p[1], p[2]}; };
+  std::set<std::array<double, 3>> output_corners;
+  for (auto v : result.mesh.vertices()) {
+    if (result.vertex_flags[v.idx()] & kVertexCorner) output_corners.insert(key(result.mesh.point(v)));
+  }
+  report.sharp_edges_input = report.sharp_edges_output_kept = 0;
+  report.corners_input = report.corners_kept = 0;
+  for (auto e : prepared.mesh.edges()) report.sharp_edges_input += prepared.is_feature_edge(e);
+  for (std::uint8_t f : result.edge_flags) {
+    report.sharp_edges_output_kept += (f & (kEdgeBoundary | kEdgeSharp)) != 0;
+  }
+  for (auto v : prepared.mesh.vertices()) {
+    if (!prepared.is_corner(v)) continue;
+    ++report.corners_input;
+    report.corners_kept += output_corners.count(key(prepared.mesh.point(v)));
+  }
+}
+
+}  // namespace
+
+void PipelineParameters::validate() const {
+  if (!finite_in(h_min, 1e-9, 10.0)) bad_parameter("h_min", "must be in [1e-9, 10] × D");
+  if (!finite_in(h_max, h_min, 10.0)) bad_parameter("h_max", "must be in [h_min, 10] × D");
+  if (!finite_in(curvature_ratio, 1e-4, 100.0))
+    bad_parameter("curvature_ratio", "must be in [1e-4, 100]");
+  if (!finite_in(max_anisotropy, 1.0, 1e4)) bad_parameter("max_anisotropy", "must be in [1, 1e4]");
+  if (!finite_in(gradation, 1.0001, 1e3)) bad_parameter("gradation", "must be in [1.0001, 1000]");
+  if (layers < 1 || layers > 8) bad_parameter("layers", "must be in [1, 8]");
+  if (!finite_in(sharp_angle_degrees, 0.0, 180.0))
+    bad_parameter("sharp_angle", "must be in [0, 180] degrees");
+  if (!finite_in(hausdorff, 0.0, 1.0)) bad_parameter("hausdorff", "must be in [0, 1] × D");
+  if (method != BuildMethod::kIntersection && method != BuildMethod::kAverage)
+    bad_parameter("method", "must be INT or AVE");
+  if (threads < 0 || threads > 1024) bad_parameter("threads", "must be in [0, 1024]");
+  if (quality.hausdorff_samples > 100'000'000)
+    bad_parameter("quality_samples", "must be at most 1e8");
+}
+
+const char* to_string(PipelineStage stage) {
+  switch (stage) {
+    case PipelineStage::kPrepare: return "prepare";
+    case PipelineStage::kSources: return "sources";
+    case PipelineStage::kControlSpace: return "control_space";
+    case PipelineStage::kTriangulate: return "triangulate";
+    case PipelineStage::kReference: return "reference";
+    case PipelineStage::kRemesh: return "remesh";
+    case PipelineStage::kQuality: return "quality";
+  }
+  return "unknown";
+}
+
+std::unique_ptr<ControlSpace> build_control_space(const PreparedMesh& prepared,
+                                                  const PipelineParameters& p,
+                                                  StageTimes* stage_seconds) {
+  p.validate();
+  const auto limit = thread_limit(p.threads);
+  const double d = prepared.diagonal;
+  SourceGenerationOptions so = SourceGenerationOptions::for_diagonal(d);
+  so.sizing.h_min = p.h_min * d;
+  so.sizing.h_max = p.h_max * d;
+  so.sizing.gamma_c = p.curvature_ratio;
+  so.sizing.gamma_a = p.max_anisotropy;
+  so.sizing.chord_tolerance = p.hausdorff * d;
+  so.neighbourhood.layers = p.layers;
+  so.reuse = p.reuse;
+  so.threads = p.threads;
+  auto t0 = Clock::now();
+  GeneratedSources generated = generate_mesh_sources(prepared, so);
+  if (stage_seconds) {
+    stage_seconds->emplace_back(to_string(PipelineStage::kSources), seconds_since(t0));
+  }
+  ControlSpaceParameters cp;
+  cp.h_min = so.sizing.h_min;
+  cp.h_max = so.sizing.h_max;
+  cp.beta = p.gradation;
+  t0 = Clock::now();
+  auto space = std::make_unique<OctreeControlSpace>(bounding_box(prepared.mesh), cp);
+  space->build(generated.sources, p.method);
+  if (stage_seconds) {
+    stage_seconds->emplace_back(to_string(PipelineStage::kControlSpace), seconds_since(t0));
+  }
+  return space;
+}
+
+RemeshOutcome remesh_with_control_space(const PreparedMesh& prepared,
+                                        const ControlSpace& control_space,
+                                        const PipelineParameters& p,
+                                        const PipelineProgress& progress) {
+  p.validate();
+  const auto limit = thread_limit(p.threads);
+  const StageReporter reporter(progress);
+  RemeshOutcome out;
+  auto t0 = Clock::now();
+  reporter.report(PipelineStage::kTriangulate, 0.0);
+  TriangulatedMesh start = triangulate_polygons(prepared);
+  out.quality.stage_seconds.emplace_back(to_string(PipelineStage::kTriangulate), seconds_since(t0));
+
+  t0 = Clock::now();
+  reporter.report(PipelineStage::kReference, 0.0);
+  ReferenceGeometry reference(prepared, start, control_space);
+  out.quality.stage_seconds.emplace_back(to_string(PipelineStage::kReference), seconds_since(t0));
+
+  t0 = Clock::now();
+  RemeshParameters rp = p.remesh;
+  if (p.hausdorff > 0.0) rp.hausdorff_tolerance = p.hausdorff * prepared.diagonal;
+  out.result = remesh(start, reference, control_space, rp, [&](double fraction) {
+    return !progress || progress(PipelineStage::kRemesh, fraction);
+  });
+  out.quality.stage_seconds.emplace_back(to_string(PipelineStage::kRemesh), seconds_since(t0));
+
+  if (p.measure_quality) {
+    t0 = Clock::now();
+    reporter.report(PipelineStage::kQuality, 0.0);
+    StageTimes times = std::move(out.quality.stage_seconds);
+    out.quality = measure_quality(out.result.mesh, start.mesh, &control_space, p.quality);
+    count_features(prepared, out.result, out.quality);
+    out.quality.stage_seconds = std::move(times);
+    out.quality.stage_seconds.emplace_back(to_string(PipelineStage::kQuality), seconds_since(t0));
+  }
+  return out;
+}
+
+PipelineOutput run_remesh_pipeline(PolygonSoup soup, const PipelineParameters& p,
+                                   const PipelineProgress& progress) {
+  p.validate();
+  const StageReporter reporter(progress);
+  PipelineOutput out;
+  StageTimes times;
+  auto t0 = Clock::now();
+  reporter.report(PipelineStage::kPrepare, 0.0);
+  PrepOptions po;
+  po.sharp_angle_degrees = p.sharp_angle_degrees;
+  out.prepared = prepare_mesh(std::move(soup), po);
+  times.emplace_back(to_string(PipelineStage::kPrepare), seconds_since(t0));
+  reporter.report(PipelineStage::kSources, 0.0);
+  out.control_space = build_control_space(out.prepared, p, &times);
+  out.outcome = remesh_with_control_space(out.prepared, *out.control_space, p, progress);
+  StageTimes& later = out.outcome.quality.stage_seconds;
+  times.insert(times.end(), later.begin(), later.end());
+  later = std::move(times);
+  return out;
+}
+
+}  // namespace acsmesh
