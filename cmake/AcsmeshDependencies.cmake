@@ -16,4 +16,6 @@ endif()
 if(ACSMESH_BUILD_SERVER)
   find_package(Protobuf REQUIRED)             # module mode: Debian ships no protobuf-config.cmake
   find_package(gRPC CONFIG REQUIRED)
+  find_package(spdlog CONFIG REQUIRED)
+  find_package(ZLIB REQUIRED)                 # crc32() of the wire's byte streams
 endif()

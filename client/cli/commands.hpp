@@ -12,5 +12,9 @@ void register_info_command(CLI::App& app, int& exit_code);
 void register_generate_command(CLI::App& app, int& exit_code);
 void register_eval_command(CLI::App& app, int& exit_code);
 void register_control_space_command(CLI::App& app, int& exit_code);
+#ifdef ACSMESH_WITH_SERVICE
+// session, upload, build-acs, sources, query, export-acs, download, health (client/cli/service).
+void register_service_commands(CLI::App& app, int& exit_code);
+#endif
 
 }  // namespace acsmesh::cli

@@ -19,6 +19,9 @@ int main(int argc, char** argv) {
   acsmesh::cli::register_generate_command(app, exit_code);
   acsmesh::cli::register_eval_command(app, exit_code);
   acsmesh::cli::register_control_space_command(app, exit_code);
+#ifdef ACSMESH_WITH_SERVICE
+  acsmesh::cli::register_service_commands(app, exit_code);
+#endif
 
   try {
     app.parse(argc, argv);
