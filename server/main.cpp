@@ -140,7 +140,7 @@ int serve(const ServerConfig& config) {
 int main(int argc, char** argv) {
   ServerConfig c;
   CLI::App app{"acsmesh-server: the acsmesh gRPC remeshing service (docs/service.md)"};
-  app.option_defaults()->always_capture_default();
+  app.option_defaults()->always_capture_default()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   app.set_version_flag("--version", "acsmesh-server 0.1.0");
   app.add_option("--listen", c.listen, "Address to listen on (host:port; port 0 = any free)")
       ->envname("ACSMESH_LISTEN");

@@ -15,6 +15,10 @@ gtest_discover_tests(acsmesh_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS u
 # Integration tests run the real binaries from build/bin.
 if(ACSMESH_BUILD_CLIENT)
   file(GLOB ACSMESH_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.sh)
+  # service_*_test.sh start the real acsmesh-server (next to acsmesh in build/bin).
+  if(NOT ACSMESH_BUILD_SERVER)
+    list(FILTER ACSMESH_CLI_TESTS EXCLUDE REGEX "/service_[^/]*$")
+  endif()
   foreach(script ${ACSMESH_CLI_TESTS})
     get_filename_component(name ${script} NAME_WE)
     add_test(NAME integration.${name}
