@@ -37,15 +37,18 @@ if(ACSMESH_GRPC_PYTHON_PLUGIN)
   set(ACSMESH_PYTHON_GEN_DIR ${CMAKE_BINARY_DIR}/python CACHE INTERNAL "generated python")
   set(py_out ${ACSMESH_PYTHON_GEN_DIR}/acsmesh/v1/remesher_pb2.py
              ${ACSMESH_PYTHON_GEN_DIR}/acsmesh/v1/remesher_pb2_grpc.py
-             ${ACSMESH_PYTHON_GEN_DIR}/grpc/health/v1/health_pb2.py
-             ${ACSMESH_PYTHON_GEN_DIR}/grpc/health/v1/health_pb2_grpc.py)
+             ${ACSMESH_PYTHON_GEN_DIR}/health_pb2.py ${ACSMESH_PYTHON_GEN_DIR}/health_pb2_grpc.py)
   add_custom_command(
     OUTPUT ${py_out}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${ACSMESH_PYTHON_GEN_DIR}
     COMMAND protobuf::protoc --proto_path=${ACSMESH_PROTO_DIR}
             --python_out=${ACSMESH_PYTHON_GEN_DIR} --grpc_python_out=${ACSMESH_PYTHON_GEN_DIR}
             --plugin=protoc-gen-grpc_python=${ACSMESH_GRPC_PYTHON_PLUGIN}
-            acsmesh/v1/remesher.proto grpc/health/v1/health.proto
+            acsmesh/v1/remesher.proto
+    # Health at the top level: a generated grpc/ folder would shadow the grpc package.
+    COMMAND protobuf::protoc --proto_path=${ACSMESH_PROTO_DIR}/grpc/health/v1
+            --python_out=${ACSMESH_PYTHON_GEN_DIR} --grpc_python_out=${ACSMESH_PYTHON_GEN_DIR}
+            --plugin=protoc-gen-grpc_python=${ACSMESH_GRPC_PYTHON_PLUGIN} health.proto
     DEPENDS ${ACSMESH_PROTO_DIR}/acsmesh/v1/remesher.proto
             ${ACSMESH_PROTO_DIR}/grpc/health/v1/health.proto
     WORKING_DIRECTORY ${ACSMESH_PROTO_DIR}
