@@ -8,7 +8,7 @@ cd "$root"
 bash scripts/setup.sh
 
 echo "== build (RelWithDebInfo) =="
-bash scripts/build.sh "$root/build"
+bash scripts/build.sh "$root/build" -DACSMESH_BUILD_SERVER=ON
 echo "== tests =="
 ctest --test-dir "$root/build" --output-on-failure -j2 --timeout 600
 
