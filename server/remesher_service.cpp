@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 #include <zlib.h>
 
+#include <chrono>
 #include <cmath>
+#include <optional>
 #include <new>
 #include <span>
 #include <string_view>
@@ -11,6 +13,7 @@
 #include "acsmesh/control_space_io.hpp"
 #include "acsmesh/input_error.hpp"
 #include "acsmesh/mesh_io.hpp"
+#include "acsmesh/remesh_pipeline.hpp"
 #include "acsmesh/source_generation.hpp"
 #include "service_error.hpp"
 
@@ -83,7 +86,11 @@ void validate_parameters(const v1::SessionParameters& p) {
                                                 {"curvature_ratio", p.curvature_ratio()},
                                                 {"max_anisotropy", p.max_anisotropy()},
                                                 {"gradation", p.gradation()},
-                                                {"chord_tolerance", p.chord_tolerance()}};
+                                                {"chord_tolerance", p.chord_tolerance()},
+                                                {"h_min_relative", p.h_min_relative()},
+                                                {"h_max_relative", p.h_max_relative()},
+                                                {"chord_tolerance_relative",
+                                                 p.chord_tolerance_relative()}};
   for (const auto& [field, v] : all) {
     if (!std::isfinite(v) || v < 0) bad(field, v, "must be finite and >= 0");
   }
@@ -105,11 +112,20 @@ struct EngineOptions {
 EngineOptions engine_options(const v1::SessionParameters& p, double diagonal, int threads) {
   EngineOptions o{SourceGenerationOptions::for_diagonal(diagonal), {}};
   CurvatureSizing& s = o.sources.sizing;
-  if (p.h_min() > 0) s.h_min = p.h_min();
-  if (p.h_max() > 0) s.h_max = p.h_max();
+  if (p.h_min() > 0) {
+    s.h_min = p.h_min();
+  } else if (p.h_min_relative() > 0) {
+    s.h_min = p.h_min_relative() * diagonal;
+  }
+  if (p.h_max() > 0) {
+    s.h_max = p.h_max();
+  } else if (p.h_max_relative() > 0) {
+    s.h_max = p.h_max_relative() * diagonal;
+  }
   if (p.curvature_ratio() > 0) s.gamma_c = p.curvature_ratio();
   if (p.max_anisotropy() > 0) s.gamma_a = p.max_anisotropy();
-  s.chord_tolerance = p.chord_tolerance();
+  s.chord_tolerance = p.chord_tolerance() > 0 ? p.chord_tolerance()
+                                              : p.chord_tolerance_relative() * diagonal;
   o.sources.threads = threads;
   o.control_space.h_min = s.h_min;
   o.control_space.h_max = s.h_max;
@@ -192,6 +208,45 @@ void send_chunks(grpc::ServerContext* ctx, grpc::ServerWriter<v1::DataChunk>* wr
     offset += n;
     rec.bytes_out += n;
   } while (offset < bytes.size());
+}
+
+// The same chunking as send_chunks, each chunk wrapped as a RemeshEvent.
+void send_remesh_chunks(grpc::ServerContext* ctx, grpc::ServerWriter<v1::RemeshEvent>* writer,
+                        std::string_view bytes, v1::MeshFormat format, CallRecord& rec) {
+  const std::uint32_t crc = crc32_update(0, bytes);
+  std::size_t offset = 0;
+  do {
+    check_not_cancelled(ctx, "sending the result");
+    const std::size_t n = std::min(kMaxChunkBytes, bytes.size() - offset);
+    v1::RemeshEvent e;
+    v1::DataChunk* chunk = e.mutable_mesh_chunk();
+    chunk->set_offset(offset);
+    chunk->set_data(bytes.data() + offset, n);
+    if (offset == 0) {
+      chunk->set_total_size(bytes.size());
+      chunk->set_crc32(crc);
+      chunk->set_format(format);
+    }
+    if (!writer->Write(e)) fail(StatusCode::CANCELLED, "the client went away during the result");
+    offset += n;
+    rec.bytes_out += n;
+  } while (offset < bytes.size());
+}
+
+// The pipeline parameters of a session, with the same effective sizes as engine_options so
+// that Remesh works in the metric BuildControlSpace used.
+PipelineParameters pipeline_parameters(const v1::SessionParameters& sp, double diagonal,
+                                       int threads) {
+  const EngineOptions o = engine_options(sp, diagonal, threads);
+  PipelineParameters p;
+  p.h_min = o.sources.sizing.h_min / diagonal;
+  p.h_max = o.sources.sizing.h_max / diagonal;
+  p.curvature_ratio = o.sources.sizing.gamma_c;
+  p.max_anisotropy = o.sources.sizing.gamma_a;
+  p.gradation = o.control_space.beta;
+  p.hausdorff = o.sources.sizing.chord_tolerance / diagonal;
+  p.threads = threads;
+  return p;
 }
 
 Eigen::Matrix3d upper_to_matrix(const double* t) {
@@ -522,6 +577,10 @@ grpc::Status RemesherService::SetParameters(grpc::ServerContext* ctx,
       else if (path == "max_anisotropy") next.set_max_anisotropy(in.max_anisotropy());
       else if (path == "gradation") next.set_gradation(in.gradation());
       else if (path == "chord_tolerance") next.set_chord_tolerance(in.chord_tolerance());
+      else if (path == "h_min_relative") next.set_h_min_relative(in.h_min_relative());
+      else if (path == "h_max_relative") next.set_h_max_relative(in.h_max_relative());
+      else if (path == "chord_tolerance_relative")
+        next.set_chord_tolerance_relative(in.chord_tolerance_relative());
       else if (path == "method") next.set_method(in.method());
       else if (path == "reuse") next.set_reuse(in.reuse());
       else {
@@ -689,16 +748,92 @@ grpc::Status RemesherService::QueryMetric(grpc::ServerContext* ctx,
 }
 
 grpc::Status RemesherService::Remesh(grpc::ServerContext* ctx, const v1::RemeshRequest* req,
-                                     grpc::ServerWriter<v1::RemeshEvent>*) {
+                                     grpc::ServerWriter<v1::RemeshEvent>* writer) {
   CallRecord rec;
   rec.session = req->session_id();
   return run("Remesh", ctx, rec, [&](auto&& find) {
+    const v1::RemeshOptions& options = req->options();
+    if (!v1::MeshFormat_IsValid(options.result_format())) {
+      fail(StatusCode::INVALID_ARGUMENT, "options.result_format is an unknown enum value");
+    }
+    if (options.draco_position_bits() < 0 || options.draco_position_bits() > 30) {
+      fail(StatusCode::INVALID_ARGUMENT,
+           fmt::format("options.draco_position_bits = {} must be in 0..30",
+                       options.draco_position_bits()));
+    }
+    if (options.max_iterations() < 0 || options.max_iterations() > 1000) {
+      fail(StatusCode::INVALID_ARGUMENT,
+           fmt::format("options.max_iterations = {} must be in 0..1000 (0 = default)",
+                       options.max_iterations()));
+    }
     LockedSession ls = find();
-    if (!ls.state().mesh) fail(StatusCode::FAILED_PRECONDITION, "the session has no mesh: call UploadMesh first");
-    // Pending: the remesher engine is wired in here once it lands (docs/service.md).
-    return grpc::Status(StatusCode::UNIMPLEMENTED,
-                        "Remesh is not available yet: the remesher is not wired into this server "
-                        "version (sessions, control space and queries work)");
+    SessionState& st = ls.state();
+    if (!st.mesh) fail(StatusCode::FAILED_PRECONDITION, "the session has no mesh: call UploadMesh first");
+    if (!st.control_space) {
+      fail(StatusCode::FAILED_PRECONDITION,
+           "the session has no control space: call BuildControlSpace first");
+    }
+    if (st.control_space_stale) {
+      fail(StatusCode::FAILED_PRECONDITION,
+           "the control space is stale after SetParameters: call BuildControlSpace again");
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    PipelineParameters p = pipeline_parameters(st.parameters, st.mesh->diagonal,
+                                               config_.engine_threads);
+    if (options.max_iterations() > 0) p.remesh.max_passes = options.max_iterations();
+    const auto interval = std::chrono::milliseconds(
+        options.progress_interval_ms() > 0 ? options.progress_interval_ms() : 200);
+    auto last_event = std::chrono::steady_clock::now() - interval;
+    std::string last_stage;
+    // Progress events at most once per interval (and at every new stage); a cancelled call or
+    // a passed deadline stops the engine at its next progress point.
+    auto progress = [&](PipelineStage stage, double fraction) {
+      if (ctx->IsCancelled()) return false;
+      const auto now = std::chrono::steady_clock::now();
+      if (to_string(stage) != last_stage || now - last_event >= interval) {
+        last_stage = to_string(stage);
+        last_event = now;
+        v1::RemeshEvent e;
+        e.mutable_progress()->set_stage(last_stage);
+        e.mutable_progress()->set_fraction(fraction);
+        if (!writer->Write(e)) return false;
+      }
+      return true;
+    };
+    RemeshOutcome outcome;
+    try {
+      outcome = remesh_with_control_space(*st.mesh, *st.control_space, p, progress);
+    } catch (const RemeshCancelled&) {
+      fail(StatusCode::CANCELLED, "Remesh cancelled by the client or past its deadline; the "
+                                  "session keeps its previous result");
+    }
+    PolygonSoup result = to_soup(outcome.result.mesh);
+    const MeshFormat format = engine_format(options.result_format()).value_or(MeshFormat::kDraco);
+    WriteOptions wo;
+    wo.draco_position_bits = options.draco_position_bits();
+    const std::string bytes = write_mesh_bytes(result, format, wo);
+    std::optional<PolygonSoup> previous = std::move(st.result);
+    st.result = std::move(result);
+    try {
+      store_.charge(*ls.session, session_memory(st));
+    } catch (...) {
+      st.result = std::move(previous);  // over budget: keep the previous result
+      throw;
+    }
+    ++st.result_version;
+    send_remesh_chunks(ctx, writer, bytes, wire_format(format), rec);
+    v1::RemeshEvent last;
+    v1::QualityReport* q = last.mutable_report();
+    q->set_vertices(outcome.result.mesh.n_vertices());
+    q->set_faces(outcome.result.mesh.n_faces());
+    q->set_mean_metric_edge_length(outcome.quality.metric_length_mean);
+    q->set_edges_in_unit_range(outcome.quality.metric_length_share_in_range);
+    q->set_min_angle_degrees(outcome.quality.min_angle_degrees);
+    q->set_seconds(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    q->set_result_version(st.result_version);
+    q->set_json(to_json(outcome.quality));
+    if (!writer->Write(last)) fail(StatusCode::CANCELLED, "the client went away before the report");
+    return grpc::Status::OK;
   });
 }
 

@@ -13,6 +13,9 @@
 #include "acsmesh/remesh_pipeline.hpp"
 #include "commands.hpp"
 #include "progress_bar.hpp"
+#ifdef ACSMESH_WITH_SERVICE
+#include "remote_remesh.hpp"
+#endif
 
 namespace acsmesh::cli {
 
@@ -26,6 +29,8 @@ struct RemeshArgs {
   std::string reuse = "0";
   bool quiet = false;
   PipelineParameters p;
+  std::string server;      // empty: in-process
+  std::string token_file;  // service mode only
 };
 
 int run_remesh(RemeshArgs& args) {
@@ -37,6 +42,21 @@ int run_remesh(RemeshArgs& args) {
   args.p.reuse = *reuse;
   args.p.method = args.method == "ave" ? BuildMethod::kAverage : BuildMethod::kIntersection;
   args.p.validate();
+#ifdef ACSMESH_WITH_SERVICE
+  if (!args.server.empty()) {
+    RemoteRemeshJob job;
+    job.input = args.input;
+    job.output = args.output;
+    job.report = args.report;
+    job.server = args.server;
+    job.token_file = args.token_file;
+    job.method = args.method;
+    job.reuse = args.reuse;
+    job.quiet = args.quiet;
+    job.parameters = args.p;
+    return run_remote_remesh(job);
+  }
+#endif
   ProgressBar bar(!args.quiet);
   PipelineOutput out = run_remesh_pipeline(read_mesh_file(args.input), args.p,
                                            [&](PipelineStage stage, double fraction) {
@@ -117,6 +137,12 @@ void register_remesh_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--no-quality", [args](std::int64_t) { args->p.measure_quality = false; },
                 "Skip the quality report");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress bar or stage times");
+#ifdef ACSMESH_WITH_SERVICE
+  cmd->add_option("--server", args->server,
+                  "Remesh through the acsmesh service at host:port instead of in-process");
+  cmd->add_option("--token-file", args->token_file, "File holding the service's bearer token")
+      ->envname("ACSMESH_TOKEN_FILE");
+#endif
   cmd->callback([args, &exit_code] { exit_code = run_remesh(*args); });
 }
 
