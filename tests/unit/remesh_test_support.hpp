@@ -81,8 +81,10 @@ inline double share_in_range(const TriMesh& m, const ControlSpace& cs) {
 
 // Smallest metric α = 4√3·A/Σℓ² over the faces (metric at the centroid); negative if inverted
 // against the face normal of the closest input triangle.
-inline double min_alpha(const TriMesh& m, const ControlSpace& cs, const ReferenceGeometry& ref) {
+inline double min_alpha(const TriMesh& m, const ControlSpace& cs, const ReferenceGeometry& ref,
+                        double below = 0.2, std::size_t* count_below = nullptr) {
   double worst = 2.0;
+  if (count_below) *count_below = 0;
   for (auto f : m.faces()) {
     auto it = m.cfv_iter(f);
     const Eigen::Vector3d a = to_eigen(m.point(*it)), b = to_eigen(m.point(*++it)),
@@ -94,6 +96,7 @@ inline double min_alpha(const TriMesh& m, const ControlSpace& cs, const Referenc
     const SurfaceProjection sp = ref.closest_on_input((a + b + c) / 3);
     if ((b - a).cross(c - a).dot(sp.normal) <= 0) alpha = -alpha;
     worst = std::min(worst, alpha);
+    if (count_below && alpha < below) ++*count_below;
   }
   return worst;
 }

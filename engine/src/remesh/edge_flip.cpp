@@ -17,6 +17,7 @@ namespace {
 constexpr double kMinGain = 1e-3;  // α must rise by this much: no flip-flopping on ties
 constexpr int kMaxSweeps = 3;
 constexpr double kValenceFlipKeep = 0.8;  // a valence flip keeps at least this share of α
+constexpr double kGoodPair = 0.9;          // α above which the α rule alone cannot gain much
 
 // Distance of a vertex's valence from the regular one (corners are not counted).
 int valence_excess(const RemeshState& s, OpenMesh::VertexHandle v, int change) {
@@ -38,7 +39,14 @@ std::size_t flip_edges(RemeshState& s) {
       const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
       const auto c = m.to_vertex_handle(m.next_halfedge_handle(h));
       const auto d = m.to_vertex_handle(m.next_halfedge_handle(o));
-      const double before = std::min(s.face_alpha(m.face_handle(h)), s.face_alpha(m.face_handle(o)));
+      const int now = valence_excess(s, a, 0) + valence_excess(s, b, 0) +
+                      valence_excess(s, c, 0) + valence_excess(s, d, 0);
+      const int then = valence_excess(s, a, -1) + valence_excess(s, b, -1) +
+                       valence_excess(s, c, 1) + valence_excess(s, d, 1);
+      const double before =
+          std::min(s.face_alpha(m.face_handle(h)), s.face_alpha(m.face_handle(o)));
+      // Good pairs are left alone unless the valences improve (saves most evaluations).
+      if (before > kGoodPair && then >= now) continue;
       const Eigen::Vector3d pa = s.pos(a), pb = s.pos(b), pc = s.pos(c), pd = s.pos(d);
       double q1, q2;
       if (!s.triangle_ok(pa, pd, pc, s.vd(a), s.vd(d), s.vd(c), q1) ||
@@ -46,14 +54,9 @@ std::size_t flip_edges(RemeshState& s) {
         continue;
       }
       const double after = std::min(q1, q2);
-      bool better = after >= before + kMinGain;
-      if (!better && after >= kValenceFlipKeep * before && after >= s.p.min_quality) {
-        const int now = valence_excess(s, a, 0) + valence_excess(s, b, 0) +
-                        valence_excess(s, c, 0) + valence_excess(s, d, 0);
-        const int then = valence_excess(s, a, -1) + valence_excess(s, b, -1) +
-                         valence_excess(s, c, 1) + valence_excess(s, d, 1);
-        better = then < now;
-      }
+      const bool better = after >= before + kMinGain ||
+                          (then < now && after >= kValenceFlipKeep * before &&
+                           after >= s.p.min_quality);
       if (!better) continue;
       if (after < s.p.min_quality && after <= before) continue;
       if (!m.is_flip_ok(e)) continue;

@@ -72,6 +72,10 @@ std::size_t split_long_edges(RemeshState& s) {
       ok = s.triangle_ok(s.pos(a), q, s.pos(c), s.vd(a), dq, s.vd(c), qa) &&
            s.triangle_ok(q, s.pos(b), s.pos(c), dq, s.vd(b), s.vd(c), qb) &&
            s.near_input(0.5 * (q + s.pos(c)), dq.triangle);
+      // A split may not create a sliver worse than both the floor and the face it splits.
+      if (ok && std::min(qa, qb) < s.p.min_quality) {
+        ok = std::min(qa, qb) >= s.face_alpha(m.face_handle(h));
+      }
     }
     if (!ok) continue;
     const EdgeData ed = s.ed(e);

@@ -45,6 +45,7 @@ void RemeshParameters::validate() const {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr double kConvergedShare = 1e-3;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -122,7 +123,9 @@ RemeshResult remesh(const TriangulatedMesh& start, const ReferenceGeometry& refe
     stats.collapses += collapses;
     ++stats.passes;
     report(static_cast<double>(pass + 1) / params.max_passes);
-    if (splits == 0 && collapses == 0) break;  // converged: lengths are all within bounds
+    // Converged when (almost) no edge is out of bounds: the last few splits and collapses
+    // often undo each other where the metric varies fast.
+    if (static_cast<double>(splits + collapses) <= kConvergedShare * s.mesh.n_edges()) break;
   }
 
   RemeshResult r;

@@ -55,8 +55,16 @@ bool RemeshState::triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b
   if (n.dot(rn) < cos_max_normal_angle * area2) return false;
   // Every corner's own reference normal must also see the triangle's front side, so that a
   // triangle spanning a sharp crease cannot fold over it.
+  // The input facet under each free corner must see it from the front as well: vertex normals
+  // of patches can miss a fold of the input that its facets show. (Feature vertices sit on
+  // several facets, their hint is just one of them.)
   for (const VertexData* d : {&da, &db, &dc}) {
     if (n.dot(d->normal) <= 0) return false;
+    const bool free_vertex = !d->corner && d->curve == kNoCurve;
+    if (free_vertex && d->triangle != kNoTriangle &&
+        n.dot(ref.triangle_normal(d->triangle)) <= 0) {
+      return false;
+    }
   }
   quality = alpha(a, b, c, (da.tinv + db.tinv + dc.tinv) / 3.0, rn);
   return quality > 0;

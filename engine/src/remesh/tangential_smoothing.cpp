@@ -18,6 +18,7 @@ namespace {
 
 constexpr double kQualityFloor = 0.4;  // moves may trade quality above this for better lengths
 constexpr double kRelaxation = 0.5;
+constexpr double kSettled = 0.01;
 
 bool try_move(RemeshState& s, OpenMesh::VertexHandle v, const Eigen::Vector3d& q,
               const VertexData& dq) {
@@ -77,6 +78,8 @@ std::size_t smooth_vertices(RemeshState& s) {
     // Half a step towards the weighted centroid: the fixed point balances Σ ℓᵢ (qᵢ − p) and the
     // half step does not overshoot it (a full step would swing between the neighbours).
     Eigen::Vector3d target = p + kRelaxation * (sum / weight - p);
+    // Settled vertices (a move below kSettled metric units) are not projected again.
+    if ((d.tinv * (target - p)).norm() < kSettled) continue;
     Eigen::Vector3d q;
     VertexData dq;
     if (d.curve != kNoCurve) {
