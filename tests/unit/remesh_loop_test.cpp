@@ -25,8 +25,7 @@ std::size_t count_flag(const std::vector<std::uint8_t>& flags, std::uint8_t bit)
 }
 
 // Total length of the output edges carrying any of the bits.
-double flagged_length(const TriMesh& m, const std::vector<std::uint8_t>& flags,
-                      std::uint8_t bits) {
+double flagged_length(const TriMesh& m, const std::vector<std::uint8_t>& flags, std::uint8_t bits) {
   double sum = 0;
   for (auto e : m.edges()) {
     if (flags[e.idx()] & bits) sum += m.calc_edge_length(e);
@@ -82,8 +81,8 @@ TEST(RemeshLoop, CubeKeepsEdgesCornersAndPlanarFaces) {
     const Eigen::Vector3d b = to_eigen(m.point(m.to_vertex_handle(h)));
     int on_faces = 0;  // a cube edge lies on two of the face planes
     for (int k = 0; k < 3; ++k) {
-      on_faces += (std::abs(a[k]) < 1e-12 || std::abs(a[k] - 1) < 1e-12) &&
-                  std::abs(b[k] - a[k]) < 1e-12;
+      on_faces +=
+          (std::abs(a[k]) < 1e-12 || std::abs(a[k] - 1) < 1e-12) && std::abs(b[k] - a[k]) < 1e-12;
     }
     EXPECT_EQ(on_faces, 2);
   }
@@ -116,7 +115,8 @@ TEST(RemeshLoop, FandiskKeepsItsFeaturesAndStaysClosed) {
     ++corners;
     bool found = false;
     for (auto w : m.vertices()) {
-      found |= (out.vertex_flags[w.idx()] & kVertexCorner) && m.point(w) == p.prepared.mesh.point(v);
+      found |=
+          (out.vertex_flags[w.idx()] & kVertexCorner) && m.point(w) == p.prepared.mesh.point(v);
     }
     EXPECT_TRUE(found) << "corner " << v.idx();
   }

@@ -23,7 +23,7 @@ struct RemeshParameters {
   int max_passes = 10;             // outer iterations
   int smoothing_steps = 3;         // per pass
   double hausdorff_tolerance = 0;  // absolute distance; 0 = no guard beyond the projection
-  double min_quality = 0.05;  // no operation creates a metric α below this unless it improves
+  double min_quality = 0.05;       // no operation creates a metric α below this unless it improves
   double max_normal_angle_degrees = 60;  // max angle of a triangle normal from the reference
 
   // Throws InputError(kInvalidParameter, "remesh parameters", <field>) when inconsistent.

@@ -17,7 +17,7 @@ namespace {
 constexpr double kMinGain = 1e-3;  // α must rise by this much: no flip-flopping on ties
 constexpr int kMaxSweeps = 3;
 constexpr double kValenceFlipKeep = 0.8;  // a valence flip keeps at least this share of α
-constexpr double kGoodPair = 0.9;          // α above which the α rule alone cannot gain much
+constexpr double kGoodPair = 0.9;         // α above which the α rule alone cannot gain much
 
 // Distance of a vertex's valence from the regular one (corners are not counted).
 int valence_excess(const RemeshState& s, OpenMesh::VertexHandle v, int change) {
@@ -39,8 +39,8 @@ std::size_t flip_edges(RemeshState& s) {
       const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
       const auto c = m.to_vertex_handle(m.next_halfedge_handle(h));
       const auto d = m.to_vertex_handle(m.next_halfedge_handle(o));
-      const int now = valence_excess(s, a, 0) + valence_excess(s, b, 0) +
-                      valence_excess(s, c, 0) + valence_excess(s, d, 0);
+      const int now = valence_excess(s, a, 0) + valence_excess(s, b, 0) + valence_excess(s, c, 0) +
+                      valence_excess(s, d, 0);
       const int then = valence_excess(s, a, -1) + valence_excess(s, b, -1) +
                        valence_excess(s, c, 1) + valence_excess(s, d, 1);
       const double before =
@@ -54,9 +54,9 @@ std::size_t flip_edges(RemeshState& s) {
         continue;
       }
       const double after = std::min(q1, q2);
-      const bool better = after >= before + kMinGain ||
-                          (then < now && after >= kValenceFlipKeep * before &&
-                           after >= s.p.min_quality);
+      const bool better =
+          after >= before + kMinGain ||
+          (then < now && after >= kValenceFlipKeep * before && after >= s.p.min_quality);
       if (!better) continue;
       if (after < s.p.min_quality && after <= before) continue;
       if (!m.is_flip_ok(e)) continue;

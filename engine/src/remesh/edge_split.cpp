@@ -22,8 +22,9 @@ bool place_split_vertex(const RemeshState& s, OpenMesh::EdgeHandle e, Eigen::Vec
   if (s.is_feature(e)) {
     const std::uint32_t curve = s.ed(e).curve;
     if (curve == kNoCurve) return false;
-    const std::uint32_t hint = da.curve == curve ? da.segment : db.curve == curve ? db.segment
-                                                                                  : kNoSegment;
+    const std::uint32_t hint = da.curve == curve   ? da.segment
+                               : db.curve == curve ? db.segment
+                                                   : kNoSegment;
     const CurveProjection c = s.ref.project_to_curve(curve, mid, hint);
     q = c.point;
     Eigen::Vector3d n = da.normal + db.normal;

@@ -2,8 +2,8 @@
 // Internal state of ReferenceGeometry shared by its surface and curve halves.
 
 #include <array>
-#include <memory>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -15,7 +15,6 @@ namespace acsmesh {
 
 class TriangleBvh;
 
-
 namespace remesh_ops {
 
 struct Patch {
@@ -25,7 +24,7 @@ struct Patch {
 };
 
 struct Curve {
-  std::vector<std::uint32_t> vertices;  // input vertex indices along the chain
+  std::vector<std::uint32_t> vertices;          // input vertex indices along the chain
   std::vector<std::uint32_t> segment_triangle;  // an input triangle beside each segment
   bool closed = false;
 };
@@ -41,7 +40,7 @@ struct ReferenceGeometry::Data {
   std::vector<std::array<std::uint32_t, 3>> triangles;
   std::vector<Eigen::Vector3d> triangle_normals;
   std::vector<std::uint32_t> vertex_triangle_start, vertex_triangles;  // CSR vertex -> triangles
-  std::vector<std::uint32_t> triangle_patch;                          // input polygon of each
+  std::vector<std::uint32_t> triangle_patch;                           // input polygon of each
   std::vector<remesh_ops::Patch> patches;
   std::unique_ptr<TriangleBvh> bvh;  // global closest-point search
   // Curves.

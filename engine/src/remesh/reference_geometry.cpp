@@ -26,9 +26,9 @@ namespace {
 // Fits the patch of polygon f: a quadric over its neighbourhood within the tolerance, with
 // fewer rings when the wider neighbourhood is not one quadric.
 remesh_ops::Patch fit_patch(const PreparedMesh& prepared, const ControlSpace& cs,
-                        const ReferenceOptions& o, double max_deviation,
-                        NeighbourhoodGatherer& gatherer, FaceNeighbourhood& nb,
-                        OpenMesh::FaceHandle f) {
+                            const ReferenceOptions& o, double max_deviation,
+                            NeighbourhoodGatherer& gatherer, FaceNeighbourhood& nb,
+                            OpenMesh::FaceHandle f) {
   remesh_ops::Patch patch;
   const Eigen::Vector3d normal = to_eigen(prepared.mesh.normal(f));
   for (int layers = std::max(1, o.patch_layers); layers >= 1; --layers) {
@@ -128,8 +128,7 @@ ReferenceGeometry::ReferenceGeometry(const PreparedMesh& prepared,
   d.build_curves(tm, triangles.edge_flags, triangles.vertex_flags);
   d.stats.curves = d.curves.size();
   for (const auto& c : d.curves) d.stats.closed_curves += c.closed ? 1 : 0;
-  d.stats.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  d.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 ReferenceGeometry::~ReferenceGeometry() = default;
@@ -159,7 +158,11 @@ std::uint32_t ReferenceGeometry::triangle_count() const {
 Eigen::Vector3d ReferenceGeometry::triangle_normal(std::uint32_t t) const {
   return d_->triangle_normals.at(t);
 }
-double ReferenceGeometry::diagonal() const { return d_->diagonal; }
-const ReferenceStats& ReferenceGeometry::stats() const { return d_->stats; }
+double ReferenceGeometry::diagonal() const {
+  return d_->diagonal;
+}
+const ReferenceStats& ReferenceGeometry::stats() const {
+  return d_->stats;
+}
 
 }  // namespace acsmesh

@@ -6,8 +6,8 @@
 
 namespace acsmesh::remesh_ops {
 
-RemeshState::RemeshState(TriMesh m, const ReferenceGeometry& reference,
-                         const ControlSpace& control, const RemeshParameters& params)
+RemeshState::RemeshState(TriMesh m, const ReferenceGeometry& reference, const ControlSpace& control,
+                         const RemeshParameters& params)
     : mesh(std::move(m)),
       ref(reference),
       cs(control),
@@ -41,12 +41,12 @@ double RemeshState::alpha(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
 }
 
 bool RemeshState::triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                              const Eigen::Vector3d& c, const VertexData& da,
-                              const VertexData& db, const VertexData& dc, double& quality) const {
+                              const Eigen::Vector3d& c, const VertexData& da, const VertexData& db,
+                              const VertexData& dc, double& quality) const {
   quality = -1.0;
   const Eigen::Vector3d n = (b - a).cross(c - a);
-  const double len2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(),
-                                (a - c).squaredNorm()});
+  const double len2 =
+      std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
   const double area2 = n.norm();
   if (!(area2 > 1e-12 * len2) || !(len2 > 0)) return false;
   Eigen::Vector3d rn = da.normal + db.normal + dc.normal;
@@ -61,8 +61,7 @@ bool RemeshState::triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b
   for (const VertexData* d : {&da, &db, &dc}) {
     if (n.dot(d->normal) <= 0) return false;
     const bool free_vertex = !d->corner && d->curve == kNoCurve;
-    if (free_vertex && d->triangle != kNoTriangle &&
-        n.dot(ref.triangle_normal(d->triangle)) <= 0) {
+    if (free_vertex && d->triangle != kNoTriangle && n.dot(ref.triangle_normal(d->triangle)) <= 0) {
       return false;
     }
   }
