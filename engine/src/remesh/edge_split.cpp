@@ -22,8 +22,9 @@ bool place_split_vertex(const RemeshState& s, OpenMesh::EdgeHandle e, Eigen::Vec
   if (s.is_feature(e)) {
     const std::uint32_t curve = s.ed(e).curve;
     if (curve == kNoCurve) return false;
-    const std::uint32_t hint = da.curve == curve ? da.segment : db.curve == curve ? db.segment
-                                                                                  : kNoSegment;
+    const std::uint32_t hint = da.curve == curve   ? da.segment
+                               : db.curve == curve ? db.segment
+                                                   : kNoSegment;
     const CurveProjection c = s.ref.project_to_curve(curve, mid, hint);
     q = c.point;
     Eigen::Vector3d n = da.normal + db.normal;
@@ -72,6 +73,10 @@ std::size_t split_long_edges(RemeshState& s) {
       ok = s.triangle_ok(s.pos(a), q, s.pos(c), s.vd(a), dq, s.vd(c), qa) &&
            s.triangle_ok(q, s.pos(b), s.pos(c), dq, s.vd(b), s.vd(c), qb) &&
            s.near_input(0.5 * (q + s.pos(c)), dq.triangle);
+      // A split may not create a sliver worse than both the floor and the face it splits.
+      if (ok && std::min(qa, qb) < s.p.min_quality) {
+        ok = std::min(qa, qb) >= s.face_alpha(m.face_handle(h));
+      }
     }
     if (!ok) continue;
     const EdgeData ed = s.ed(e);

@@ -6,8 +6,8 @@
 
 namespace acsmesh::remesh_ops {
 
-RemeshState::RemeshState(TriMesh m, const ReferenceGeometry& reference,
-                         const ControlSpace& control, const RemeshParameters& params)
+RemeshState::RemeshState(TriMesh m, const ReferenceGeometry& reference, const ControlSpace& control,
+                         const RemeshParameters& params)
     : mesh(std::move(m)),
       ref(reference),
       cs(control),
@@ -41,12 +41,12 @@ double RemeshState::alpha(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
 }
 
 bool RemeshState::triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                              const Eigen::Vector3d& c, const VertexData& da,
-                              const VertexData& db, const VertexData& dc, double& quality) const {
+                              const Eigen::Vector3d& c, const VertexData& da, const VertexData& db,
+                              const VertexData& dc, double& quality) const {
   quality = -1.0;
   const Eigen::Vector3d n = (b - a).cross(c - a);
-  const double len2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(),
-                                (a - c).squaredNorm()});
+  const double len2 =
+      std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
   const double area2 = n.norm();
   if (!(area2 > 1e-12 * len2) || !(len2 > 0)) return false;
   Eigen::Vector3d rn = da.normal + db.normal + dc.normal;
@@ -55,8 +55,15 @@ bool RemeshState::triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b
   if (n.dot(rn) < cos_max_normal_angle * area2) return false;
   // Every corner's own reference normal must also see the triangle's front side, so that a
   // triangle spanning a sharp crease cannot fold over it.
+  // The input facet under each free corner must see it from the front as well: vertex normals
+  // of patches can miss a fold of the input that its facets show. (Feature vertices sit on
+  // several facets, their hint is just one of them.)
   for (const VertexData* d : {&da, &db, &dc}) {
     if (n.dot(d->normal) <= 0) return false;
+    const bool free_vertex = !d->corner && d->curve == kNoCurve;
+    if (free_vertex && d->triangle != kNoTriangle && n.dot(ref.triangle_normal(d->triangle)) <= 0) {
+      return false;
+    }
   }
   quality = alpha(a, b, c, (da.tinv + db.tinv + dc.tinv) / 3.0, rn);
   return quality > 0;
