@@ -48,8 +48,7 @@ int main(int argc, char** argv) {
 
   const auto t0 = std::chrono::steady_clock::now();
   acsmesh::PipelineOutput out = acsmesh::run_remesh_pipeline(acsmesh::read_mesh_file(file), p);
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto& q = out.outcome.quality;
   const std::size_t triangles = out.outcome.result.mesh.n_faces();
   double pipeline = 0.0, quality = 0.0;
@@ -61,17 +60,17 @@ int main(int argc, char** argv) {
   }
   std::printf("  pipeline (without quality) %.3f s, wall incl. reading %.3f s, peak %.0f MB\n",
               pipeline, wall - quality, peak_rss_mb());
-  std::printf("  output %zu triangles, %.0f triangles/s; Hausdorff %.3f %% of D (%zu + %zu samples)\n",
-              triangles, triangles / pipeline, 100.0 * q.hausdorff,
-              q.samples_forward, q.samples_backward);
+  std::printf(
+      "  output %zu triangles, %.0f triangles/s; Hausdorff %.3f %% of D (%zu + %zu samples)\n",
+      triangles, triangles / pipeline, 100.0 * q.hausdorff, q.samples_forward, q.samples_backward);
   const std::string name = file.substr(file.find_last_of('/') + 1);
   if (auto it = kMmgs.find(name); it != kMmgs.end()) {
     const PeerRow& m = it->second;
     std::printf(
         "  vs mmgs -hausd 1e-3: triangles %.0f (ours/mmgs %.2f), Hausdorff %.3f %% (ours %.3f %%), "
         "time %.2f s (ours/mmgs %.2f), memory %.0f MB (ours/mmgs %.2f)\n",
-        m.triangles, triangles / m.triangles, m.hausdorff_percent, 100.0 * q.hausdorff,
-        m.seconds, (wall - quality) / m.seconds, m.megabytes, peak_rss_mb() / m.megabytes);
+        m.triangles, triangles / m.triangles, m.hausdorff_percent, 100.0 * q.hausdorff, m.seconds,
+        (wall - quality) / m.seconds, m.megabytes, peak_rss_mb() / m.megabytes);
   }
   return 0;
 }

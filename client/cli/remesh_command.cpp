@@ -134,8 +134,9 @@ void register_remesh_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--threads", p.threads, "Worker threads (0 = all cores); output is the same")
       ->default_val(p.threads)
       ->check(CLI::Range(0, 1024));
-  cmd->add_flag("--no-quality", [args](std::int64_t) { args->p.measure_quality = false; },
-                "Skip the quality report");
+  cmd->add_flag(
+      "--no-quality", [args](std::int64_t) { args->p.measure_quality = false; },
+      "Skip the quality report");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress bar or stage times");
 #ifdef ACSMESH_WITH_SERVICE
   cmd->add_option("--server", args->server,

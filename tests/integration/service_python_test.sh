@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The Python client (client/python, modules generated from proto/ into build/python) against
-# the real server: the simulation example, Remesh pending, protocol order and health.
+# the real server: the simulation example (incremental adaptation), protocol order and health.
 # Usage: service_python_test.sh ACSMESH_BINARY TEST_DATA_DIR
 source "$(dirname "$0")/harness.bash" "$@"
 source "$(dirname "$0")/service_harness.bash"
@@ -10,11 +10,21 @@ start_server
 
 "$py" "$root/client/python/examples/simulation_loop.py" "$addr" "$data/fandisk.off" >"$tmp/ex.txt" 2>&1
 check "example runs" test $? -eq 0
-check "example: Remesh is reported as pending" grep -q "remesh: UNIMPLEMENTED" "$tmp/ex.txt"
-check "example: finer after the source" "$py" -c "
+cat "$tmp/ex.txt"
+# Incremental adaptation: the spot gets the asked size (the intersection of the previous field
+# with the sources) and many more vertices; far away the mesh stays within 10 %.
+check "example: the metric at the spot is the asked size" "$py" -c "
 import re, sys
-b, a = map(float, re.search(r'size at the centre: (\S+) -> (\S+)', open('$tmp/ex.txt').read()).groups())
-sys.exit(0 if a < b else 1)"
+b, a, h = map(float, re.search(r'size at the spot: (\S+) -> (\S+) \(asked (\S+)\)', open('$tmp/ex.txt').read()).groups())
+sys.exit(0 if a <= 1.02 * h and a >= 0.5 * h and h < b else 1)"
+check "example: finer near the spot" "$py" -c "
+import re, sys
+n0, n1 = map(int, re.search(r'near the spot: (\d+) -> (\d+)', open('$tmp/ex.txt').read()).groups())
+sys.exit(0 if n1 > 2 * n0 else 1)"
+check "example: unchanged far away" "$py" -c "
+import re, sys
+f0, f1 = map(int, re.search(r'far from the spot: (\d+) -> (\d+)', open('$tmp/ex.txt').read()).groups())
+sys.exit(0 if abs(f1 - f0) <= 0.1 * f0 else 1)"
 
 "$py" - "$addr" "$data/cylinder.obj" >"$tmp/py.txt" 2>&1 <<'PY'
 import sys, grpc
@@ -39,12 +49,17 @@ assert code(lambda: list(c.remesh("nope"))) == grpc.StatusCode.NOT_FOUND
 data = open(sys.argv[2], "rb").read()
 r = c.upload(s.id, data, chunk=1000)
 assert r.summary.faces > 0 and r.received_bytes == len(data)
-assert code(lambda: list(c.remesh(s.id))) == grpc.StatusCode.UNIMPLEMENTED  # pending
+assert code(lambda: list(c.remesh(s.id))) == grpc.StatusCode.FAILED_PRECONDITION  # no field
 drc = c.download(s.id)
 assert drc[:5] == b"DRACO"
 c.build_control_space(s.id)
 q = c.query(s.id, [0, 0, 0, 0.1, 0.1, 0.1], frames=True)
 assert len(q.tensors) == 12 and len(q.sizes) == 6 and len(q.directions) == 18
+events = list(c.remesh(s.id, result_format=pb.MESH_FORMAT_OBJ))
+assert events[0].HasField("progress") and events[-1].HasField("report"), events[-1]
+obj = b"".join(e.mesh_chunk.data for e in events if e.HasField("mesh_chunk"))
+assert obj.count(b"\nf ") + obj.startswith(b"f ") == events[-1].report.faces > 0
+assert code(lambda: list(c.remesh(s.id, max_iterations=-1))) == grpc.StatusCode.INVALID_ARGUMENT
 print("python ok")
 PY
 grep -q "python ok" "$tmp/py.txt" || cat "$tmp/py.txt"

@@ -42,7 +42,8 @@ int run_job(const RemoteRemeshJob& job) {
   if (!job.token_file.empty()) {
     std::ifstream in(job.token_file);
     if (!in || !(in >> co.token)) {
-      throw InputError(InputError::Kind::kIo, job.token_file, "", "cannot read a token from the file");
+      throw InputError(InputError::Kind::kIo, job.token_file, "",
+                       "cannot read a token from the file");
     }
   }
   client::Client c(co);
@@ -60,12 +61,11 @@ int run_job(const RemoteRemeshJob& job) {
   uo.file_name = job.input;
   const v1::UploadMeshResponse up = c.upload_mesh(session.id(), file_bytes(job.input), uo);
   bar.update("control_space", 0.0);
-  c.build_control_space(session.id(),
-                        job.method == "ave" ? v1::BUILD_METHOD_AVERAGE
-                                            : v1::BUILD_METHOD_INTERSECTION,
-                        job.reuse == "012"  ? v1::REUSE_MODE_TWO_RINGS
-                        : job.reuse == "01" ? v1::REUSE_MODE_FIRST_RING
-                                            : v1::REUSE_MODE_FACE_ONLY);
+  c.build_control_space(
+      session.id(), job.method == "ave" ? v1::BUILD_METHOD_AVERAGE : v1::BUILD_METHOD_INTERSECTION,
+      job.reuse == "012"  ? v1::REUSE_MODE_TWO_RINGS
+      : job.reuse == "01" ? v1::REUSE_MODE_FIRST_RING
+                          : v1::REUSE_MODE_FACE_ONLY);
   v1::RemeshOptions ro;
   ro.set_result_format(v1::MESH_FORMAT_DRACO);
   ro.set_max_iterations(p.remesh.max_passes);
@@ -85,15 +85,16 @@ int run_job(const RemoteRemeshJob& job) {
   c.close_session(session.id());
   const PolygonSoup result = read_mesh_bytes(mesh_bytes, MeshFormat::kDraco, "Remesh result");
   write_mesh_file(job.output, result);
-  std::printf("remeshed %s via %s: %llu vertices, %llu faces -> %zu vertices, %zu triangles -> %s\n",
-              job.input.c_str(), job.server.c_str(),
-              static_cast<unsigned long long>(up.summary().vertices()),
-              static_cast<unsigned long long>(up.summary().faces()), result.num_points(),
-              result.num_faces(), job.output.c_str());
+  std::printf(
+      "remeshed %s via %s: %llu vertices, %llu faces -> %zu vertices, %zu triangles -> %s\n",
+      job.input.c_str(), job.server.c_str(),
+      static_cast<unsigned long long>(up.summary().vertices()),
+      static_cast<unsigned long long>(up.summary().faces()), result.num_points(),
+      result.num_faces(), job.output.c_str());
   if (!job.quiet) {
-    std::printf("  %.1f %% of edges in [1/sqrt2, sqrt2], min angle %.2f deg, %.3f s on the server\n",
-                100.0 * report.edges_in_unit_range(), report.min_angle_degrees(),
-                report.seconds());
+    std::printf(
+        "  %.1f %% of edges in [1/sqrt2, sqrt2], min angle %.2f deg, %.3f s on the server\n",
+        100.0 * report.edges_in_unit_range(), report.min_angle_degrees(), report.seconds());
   }
   if (!job.report.empty()) {
     std::ofstream file(job.report);

@@ -23,8 +23,8 @@ namespace acsmesh {
 // Every parameter of the paper plus the Hausdorff tolerance. Lengths marked "× D" are relative
 // to the bounding-box diagonal D of the prepared input.
 struct PipelineParameters {
-  double h_min = 1e-4;           // × D: smallest requested edge length
-  double h_max = 0.5;            // × D: largest requested edge length
+  double h_min = 1e-4;            // × D: smallest requested edge length
+  double h_max = 0.5;             // × D: largest requested edge length
   double curvature_ratio = 0.15;  // γc: edge length per curvature radius
   double max_anisotropy = 2.0;    // γa: largest ratio of sizes in one metric
   double gradation = 2.0;         // β: size ratio per unit metric length
@@ -45,8 +45,15 @@ struct PipelineParameters {
 };
 
 // Stages in the order they run; names as reported in progress events and stage times.
-enum class PipelineStage { kPrepare, kSources, kControlSpace, kTriangulate, kReference, kRemesh,
-                           kQuality };
+enum class PipelineStage {
+  kPrepare,
+  kSources,
+  kControlSpace,
+  kTriangulate,
+  kReference,
+  kRemesh,
+  kQuality
+};
 const char* to_string(PipelineStage stage);
 
 // Called with the running stage and its fraction done; returning false cancels the run, which
@@ -65,10 +72,9 @@ struct PipelineOutput {
 };
 
 // The control-space stages: metric sources of prepared and the octree built from them.
-std::unique_ptr<ControlSpace> build_control_space(const PreparedMesh& prepared,
-                                                  const PipelineParameters& parameters,
-                                                  std::vector<std::pair<std::string, double>>*
-                                                      stage_seconds = nullptr);
+std::unique_ptr<ControlSpace> build_control_space(
+    const PreparedMesh& prepared, const PipelineParameters& parameters,
+    std::vector<std::pair<std::string, double>>* stage_seconds = nullptr);
 
 // The stages after the control space: triangulate, reference geometry, remesh, quality.
 RemeshOutcome remesh_with_control_space(const PreparedMesh& prepared,

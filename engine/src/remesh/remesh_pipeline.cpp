@@ -27,7 +27,9 @@ void bad_parameter(const char* name, const std::string& why) {
   throw InputError(InputError::Kind::kInvalidParameter, "remesh parameters", name, why);
 }
 
-bool finite_in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
+bool finite_in(double v, double lo, double hi) {
+  return std::isfinite(v) && v >= lo && v <= hi;
+}
 
 // Reports stage progress and turns a "stop" answer into RemeshCancelled.
 class StageReporter {
@@ -56,7 +58,8 @@ void count_features(const PreparedMesh& prepared, const RemeshResult& result,
   auto key = [](const OpenMesh::Vec3d& p) { return std::array<double, 3>{p[0], p[1], p[2]}; };
   std::set<std::array<double, 3>> output_corners;
   for (auto v : result.mesh.vertices()) {
-    if (result.vertex_flags[v.idx()] & kVertexCorner) output_corners.insert(key(result.mesh.point(v)));
+    if (result.vertex_flags[v.idx()] & kVertexCorner)
+      output_corners.insert(key(result.mesh.point(v)));
   }
   report.sharp_edges_input = report.sharp_edges_output_kept = 0;
   report.corners_input = report.corners_kept = 0;
@@ -93,13 +96,20 @@ void PipelineParameters::validate() const {
 
 const char* to_string(PipelineStage stage) {
   switch (stage) {
-    case PipelineStage::kPrepare: return "prepare";
-    case PipelineStage::kSources: return "sources";
-    case PipelineStage::kControlSpace: return "control_space";
-    case PipelineStage::kTriangulate: return "triangulate";
-    case PipelineStage::kReference: return "reference";
-    case PipelineStage::kRemesh: return "remesh";
-    case PipelineStage::kQuality: return "quality";
+    case PipelineStage::kPrepare:
+      return "prepare";
+    case PipelineStage::kSources:
+      return "sources";
+    case PipelineStage::kControlSpace:
+      return "control_space";
+    case PipelineStage::kTriangulate:
+      return "triangulate";
+    case PipelineStage::kReference:
+      return "reference";
+    case PipelineStage::kRemesh:
+      return "remesh";
+    case PipelineStage::kQuality:
+      return "quality";
   }
   return "unknown";
 }

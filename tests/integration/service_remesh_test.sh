@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# `acsmesh remesh --server` against the real acsmesh-server: the same mesh as the in-process
+# pipeline (same counts, coordinates equal up to float32 on the wire), the report, and the
+# service-mode errors. Compared as sets of oriented triangles, since Draco reorders elements. Usage: service_remesh_test.sh ACSMESH_BINARY TEST_DATA_DIR
+source "$(dirname "$0")/harness.bash" "$@"
+source "$(dirname "$0")/service_harness.bash"
+start_server
+
+"$bin" remesh "$data/fandisk.off" -o "$tmp/local.obj" --quiet --no-quality >/dev/null
+check "in-process remesh exit 0" test $? -eq 0
+"$bin" remesh "$data/fandisk.off" -o "$tmp/remote.obj" --server "$addr" --quiet \
+  --report "$tmp/remote.json" >"$tmp/remote.txt"
+check "remesh --server exit 0" test $? -eq 0
+check "remote result says via" grep -q "via $addr" "$tmp/remote.txt"
+"$py" - "$tmp/local.obj" "$tmp/remote.obj" <<'PY'
+import sys
+def load(p):
+    v, f = [], []
+    for line in open(p):
+        t = line.split()
+        if t and t[0] == "v": v.append(tuple(map(float, t[1:4])))
+        if t and t[0] == "f": f.append(tuple(int(x.split("/")[0]) for x in t[1:]))
+    return v, f
+(v0, f0), (v1, f1) = load(sys.argv[1]), load(sys.argv[2])
+assert len(v0) == len(v1) and len(f0) == len(f1), (len(v0), len(v1), len(f0), len(f1))
+# Draco may reorder vertices and faces: compare oriented triangles of float32-rounded corners.
+import struct
+f32 = lambda p: tuple(struct.unpack("3f", struct.pack("3f", *p)))
+def triangles(v, f):
+    out = []
+    for t in f:
+        c = [f32(v[i - 1]) for i in t]
+        k = c.index(min(c))
+        out.append(tuple(c[k:] + c[:k]))  # same orientation, canonical first corner
+    return sorted(out)
+assert triangles(v0, f0) == triangles(v1, f1), "the meshes differ"
+print("same mesh")
+PY
+check "service and in-process give the same mesh" test $? -eq 0
+check "remote report has the quality figures" test \
+  "$(json "$tmp/remote.json" "j['metric_length']['share_in_range'] > 0.9 and j['vertices'] > 0")" = True
+
+"$bin" remesh "$data/fandisk.off" -o "$tmp/x.obj" --server "$addr" --layers 3 2>"$tmp/e.txt" >/dev/null
+check "service-fixed parameter refused (exit 1)" test $? -eq 1
+check "refusal names the flag" grep -q -- "--layers" "$tmp/e.txt"
+"$bin" remesh "$data/fandisk.off" -o "$tmp/x.obj" --server "$addr" --curvature-ratio 0 2>/dev/null
+check "bad parameter refused before any call (exit 2)" test $? -eq 2
+finish
