@@ -1,8 +1,10 @@
 // Gradation smoothing and incremental updates of the octree control space.
 
 #include "acsmesh/octree_control_space.hpp"
+#include "acsmesh/uniform_grid_control_space.hpp"
 
 #include "acsmesh/metric_gradation.hpp"
+#include "acsmesh/metric_length.hpp"
 #include "acsmesh/metric_nonconformity.hpp"
 #include "acs_test_support.hpp"
 
@@ -50,17 +52,37 @@ double worst_edge_gradation(const OctreeControlSpace& cs) {
   return worst;
 }
 
-double worst_segment_gradation(const OctreeControlSpace& cs, unsigned seed) {
-  // 1000 segments sampled in 200 steps: half short ones (through the refined shell), half long.
+// Worst gradation over 1000 random segments, half short ones (through the refined shell), half
+// long: both the local measure (consecutive samples, 200 steps) and the global one (the
+// segment's end points against its metric length L: max_u |ln h_u(q)/h_u(p)| / L), as
+// exp(...) so that both compare with β (docs/control-space.md, "gradation measure").
+struct SegmentWorst {
+  double local = 1.0;
+  double global = 1.0;
+};
+
+SegmentWorst worst_segment_gradation(const ControlSpace& cs, unsigned seed) {
   std::mt19937_64 rng(seed);
-  double worst = 1.0;
+  SegmentWorst w;
+  constexpr int kSteps = 200;
   for (int i = 0; i < 1000; ++i) {
     const Eigen::Vector3d a = testing::random_point(rng, cs.box());
     Eigen::Vector3d b = testing::random_point(rng, cs.box());
     if (i % 2) b = a + 0.05 * (b - a);
-    worst = std::max(worst, testing::segment_gradation(cs, a, b, 200));
+    w.local = std::max(w.local, testing::segment_gradation(cs, a, b, kSteps));
+    double length = 0.0;
+    Metric mp = cs.metric_at(a);
+    for (int k = 1; k <= kSteps; ++k) {
+      const Metric m = cs.metric_at(a + (b - a) * (double(k) / kSteps));
+      length += edge_length_linear(mp, m, (b - a) / kSteps);
+      mp = m;
+    }
+    // log_gradation divides by the two-point length; rescale to the sampled length L.
+    const double lg = log_gradation(a, cs.metric_at(a), b, mp) *
+                      edge_length_linear(cs.metric_at(a), mp, b - a) / length;
+    w.global = std::max(w.global, std::exp(lg));
   }
-  return worst;
+  return w;
 }
 
 TEST(AcsGradation, BoundedAlongEveryOctreeEdgeForAnisotropicFields) {
@@ -82,21 +104,54 @@ TEST(AcsGradation, BoundedAlongRandomSegmentsForIsotropicFields) {
     OctreeControlSpace cs(unit_box(), params());
     cs.build(s, method);
     EXPECT_LE(worst_edge_gradation(cs), cs.parameters().beta * 1.01);
-    const double worst = worst_segment_gradation(cs, 29);
-    EXPECT_LE(worst, cs.parameters().beta * 1.01) << "method " << int(method);
-    RecordProperty("worst_segment_isotropic_" + std::to_string(int(method)), std::to_string(worst));
+    const SegmentWorst worst = worst_segment_gradation(cs, 29);
+    EXPECT_LE(worst.local, cs.parameters().beta * 1.01) << "method " << int(method);
+    EXPECT_LE(worst.global, cs.parameters().beta * 1.01) << "method " << int(method);
+    RecordProperty("worst_segment_isotropic_" + std::to_string(int(method)),
+                   std::to_string(worst.local));
   }
 }
 
-TEST(AcsGradation, AnisotropicSegmentGradationStaysWithinTheStatedBound) {
-  // Linear-T blends of rotated anisotropic node metrics can exceed β inside a cell although
-  // every edge is bounded (docs/control-space.md, "gradation"). Measured 2.45 (1.23·β) for the
-  // sphere field (anisotropy 2); the stated bound is 1.4·β.
-  OctreeControlSpace cs(unit_box(), params());
-  cs.build(sphere_sources(400, 21, 0.01), BuildMethod::kIntersection);
-  const double worst = worst_segment_gradation(cs, 31);
-  EXPECT_LE(worst, 1.4 * cs.parameters().beta);
-  RecordProperty("worst_segment_anisotropic", std::to_string(worst));
+// Anisotropic source sets: the sphere field (anisotropy 2, frames rotating with the normal) and
+// the mixed set (plus randomly rotated 0.003 x 0.01 x 0.03 point sources, anisotropy 10).
+std::vector<std::vector<MetricSource>> anisotropic_sets() {
+  std::srand(3);
+  return {sphere_sources(400, 21, 0.01), mixed_sources(400, 21)};
+}
+
+TEST(AcsGradation, OctreeBoundedAlongRandomSegmentsForAnisotropicFields) {
+  // Before the κ rule (edge_log_ratio_from) the sphere field reached 2.45 = 1.23·β here.
+  int set = 0;
+  for (const auto& s : anisotropic_sets()) {
+    for (BuildMethod method : {BuildMethod::kIntersection, BuildMethod::kAverage}) {
+      OctreeControlSpace cs(unit_box(), params());
+      cs.build(s, method);
+      const SegmentWorst worst = worst_segment_gradation(cs, 31 + set);
+      EXPECT_LE(worst.local, cs.parameters().beta * 1.01) << "set " << set << " method "
+                                                          << int(method);
+      EXPECT_LE(worst.global, cs.parameters().beta * 1.01) << "set " << set;
+      std::cout << "octree set " << set << " method " << int(method) << ": local "
+                << worst.local << " global " << worst.global << "\n";
+    }
+    ++set;
+  }
+}
+
+TEST(AcsGradation, UniformGridBoundedAlongRandomSegmentsForAnisotropicFields) {
+  int set = 0;
+  for (const auto& s : anisotropic_sets()) {
+    for (BuildMethod method : {BuildMethod::kIntersection, BuildMethod::kAverage}) {
+      UniformGridControlSpace cs(unit_box(), params(), 41);
+      cs.build(s, method);
+      const SegmentWorst worst = worst_segment_gradation(cs, 37 + set);
+      EXPECT_LE(worst.local, cs.parameters().beta * 1.01) << "set " << set << " method "
+                                                          << int(method);
+      EXPECT_LE(worst.global, cs.parameters().beta * 1.01) << "set " << set;
+      std::cout << "grid set " << set << " method " << int(method) << ": local " << worst.local
+                << " global " << worst.global << "\n";
+    }
+    ++set;
+  }
 }
 
 TEST(AcsGradation, EdgeModeBoundsEdgesOnlyAndDiagonalsExceedBeta) {
@@ -141,7 +196,9 @@ double heap_vs_sweeps(const std::vector<MetricSource>& sources) {
     for (const auto& e : edges) {
       for (int dir = 0; dir < 2; ++dir) {
         const auto a = dir ? e.b : e.a, b = dir ? e.a : e.b;
-        const Metric nb = bound_by_gradation(x[a], m[a], x[b], m[b], e.beta);
+        const double ratio = std::exp(edge_log_ratio_from(
+            cs.parameters(), e.beta, m[a].length_form(), m[a].inverse_length_form()));
+        const Metric nb = bound_by_gradation(x[a], m[a], x[b], m[b], ratio);
         if ((nb.length_form() - m[b].length_form()).norm() >
             1e-12 * m[b].length_form().norm()) {
           m[b] = nb;

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
+
 #include <stdexcept>
 
 namespace acsmesh {
@@ -92,6 +94,74 @@ TEST(MetricGradation, BoundOnlyRefinesAndRespectsTheGrownNeighbour) {
     EXPECT_LE(rel_diff(directional_size(b3, u), directional_size(b2, u)), tol) << "case " << i;
   }
   EXPECT_THROW(grown_metric(Metric(), Eigen::Vector3d::UnitX(), 1.0), std::invalid_argument);
+}
+
+double mat_diff(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  return (a - b).norm() / std::max(a.norm(), b.norm());
+}
+
+TEST(MetricGradation, FastLengthFormBoundAgreesWithTheReferenceBound) {
+  // Unrelated metrics (anisotropy up to 1e3, some 1e6: mostly the SVD fallback) and
+  // neighbour-like pairs (b a perturbed copy of a: the closed-form path); both must match
+  // bound_by_gradation and report "no change" only when b is already inside.
+  MetricSampler rs(705);
+  int changed = 0, unchanged = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const double aniso = i % 4 == 3 ? 1e6 : 1e3;
+    const Metric a = rs.metric(aniso);
+    const Metric b = i % 2 ? rs.metric(aniso)
+                           : Metric::from_length_form(
+                                 a.length_form() * rs.uniform(0.8, 1.5) +
+                                 0.3 * rs.uniform(0.0, 1.0) * a.sizes()(0) *
+                                     Metric::from_sizes(1, 2, 3, rs.rotation()).length_form());
+    const Eigen::Vector3d e = rs.unit_vector() * rs.log_uniform(1e-3, 10.0);
+    const double lb = std::log(rs.uniform(1.1, 3.0));
+    Eigen::Matrix3d out;
+    double lo = 0.0, hi = 0.0;
+    const Eigen::Matrix3d ta = a.length_form();
+    const bool did = bound_length_form_by_gradation(ta, ta.inverse(), b.length_form(), e, lb,
+                                                    out, lo, hi);
+    const Metric ref = bound_by_gradation(Eigen::Vector3d::Zero(), a, e, b, std::exp(lb));
+    if (!did) {
+      ++unchanged;
+      EXPECT_LE(mat_diff(ref.length_form(), b.length_form()), 1e-8) << "case " << i;
+      continue;
+    }
+    ++changed;
+    EXPECT_LE(mat_diff(out, ref.length_form()), 1e-6) << "case " << i;
+    const Eigen::Vector3d h = Metric::from_length_form(out).sizes();
+    EXPECT_LE(rel_diff(lo, h(0)), 1e-7) << "case " << i;
+    EXPECT_LE(rel_diff(hi, h(2)), 1e-7) << "case " << i;
+  }
+  EXPECT_GT(changed, 500);
+  EXPECT_GT(unchanged, 500);
+}
+
+TEST(MetricGradation, AxisFactorIsRootThreeForIsotropicAndBoundsEveryDirection) {
+  MetricSampler rs(706);
+  EXPECT_NEAR(axis_gradation_factor(Eigen::Matrix3d::Identity() * 3.0,
+                                    Eigen::Matrix3d::Identity() / 3.0),
+              std::sqrt(3.0), 1e-12);
+  for (int i = 0; i < 500; ++i) {
+    const Metric m = rs.metric(i % 2 ? 100.0 : 3.0);
+    const Eigen::Matrix3d t = m.length_form(), ti = t.inverse();
+    const double kappa = axis_gradation_factor(t, ti);
+    const Eigen::Vector3d h = m.sizes();
+    EXPECT_LE(kappa, std::sqrt(3.0) * h(2) / h(0) * (1 + 1e-9));
+    double sampled = 0.0;
+    for (int k = 0; k < 2000; ++k) {
+      const Eigen::Vector3d u = rs.unit_vector();
+      double num = 0.0;
+      for (int j = 0; j < 3; ++j) num += std::abs(u(j)) * ti.col(j).norm();
+      sampled = std::max(sampled, num / (ti * u).norm());
+    }
+    // The closed form is the supremum: never below a sample, and (where the peak is not too
+    // narrow for random directions to find it) samples come close.
+    EXPECT_GE(kappa * (1 + 1e-9), sampled);
+    if (h(2) < 4.0 * h(0)) {
+      EXPECT_LE(kappa, sampled * 1.05) << "case " << i;
+    }
+  }
 }
 
 }  // namespace

@@ -115,4 +115,12 @@ void validate_sources(std::span<const MetricSource> sources, const Eigen::Aligne
 // GradationMode).
 double edge_gradation_ratio(const ControlSpaceParameters& p);
 
+// ln of the ratio smoothing allows on a node edge when it grows the metric t (length form,
+// t_inv = t⁻¹) of one end into the other, edge_beta being that edge's isotropic ratio
+// (edge_gradation_ratio, or its square root on edges inside a virtual subdivision). kEdges:
+// ln edge_beta. kSegments: ln edge_beta·√3/κ(t) (axis_gradation_factor): rotated anisotropic
+// metrics need stricter axis edges for the field to stay graded along every direction.
+double edge_log_ratio_from(const ControlSpaceParameters& p, double edge_beta,
+                           const Eigen::Matrix3d& t, const Eigen::Matrix3d& t_inv);
+
 }  // namespace acsmesh

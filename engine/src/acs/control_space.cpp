@@ -1,10 +1,12 @@
 #include "acsmesh/control_space.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
 
 #include "acsmesh/input_error.hpp"
+#include "acsmesh/metric_gradation.hpp"
 
 namespace acsmesh {
 
@@ -104,6 +106,14 @@ void validate_sources(std::span<const MetricSource> sources, const Eigen::Aligne
 double edge_gradation_ratio(const ControlSpaceParameters& p) {
   if (p.gradation == GradationMode::kEdges) return p.beta;
   return std::exp(std::log(p.beta) / std::sqrt(3.0));
+}
+
+double edge_log_ratio_from(const ControlSpaceParameters& p, double edge_beta,
+                           const Eigen::Matrix3d& t, const Eigen::Matrix3d& t_inv) {
+  const double lb = std::log(edge_beta);
+  if (p.gradation == GradationMode::kEdges) return lb;
+  // The √3 already in edge_beta is κ of an isotropic metric; never relax below it.
+  return lb * std::min(1.0, std::sqrt(3.0) / axis_gradation_factor(t, t_inv));
 }
 
 }  // namespace acsmesh

@@ -81,6 +81,12 @@ struct OctreeData {
   std::int32_t node_at(std::uint32_t x, std::uint32_t y, std::uint32_t z) const;
   std::int32_t add_node(std::uint64_t k, const Eigen::Matrix3d& value);
   void set_node(std::int32_t n, const Eigen::Matrix3d& value);
+  // set_node with the value's extreme sizes already known (smoothing computes them).
+  void set_node(std::int32_t n, const Eigen::Matrix3d& value, double h_lo, double h_hi) {
+    t[n] = value;
+    hmin[n] = h_lo;
+    hmax[n] = h_hi;
+  }
 
   // Length form at continuous lattice point g in leaf (linear on T, continuous across levels).
   Eigen::Matrix3d value_in_leaf(std::int32_t leaf, const Eigen::Vector3d& g) const;

@@ -96,6 +96,8 @@ void UniformGridControlSpace::intersect_source(const MetricSource& s,
 }
 
 std::size_t UniformGridControlSpace::gradation(const std::vector<std::size_t>& seeds) {
+  // The same rule as the octree (edge_log_ratio_from on every grid edge), written
+  // independently with the reference bound_by_gradation so that the two check each other.
   const double beta = edge_gradation_ratio(params_);
   using Entry = std::pair<double, std::size_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
@@ -115,12 +117,14 @@ std::size_t UniformGridControlSpace::gradation(const std::vector<std::size_t>& s
               k = static_cast<int>(a / (std::size_t(n_) * n_));
     const int nb[6][3] = {{i - 1, j, k}, {i + 1, j, k}, {i, j - 1, k},
                           {i, j + 1, k}, {i, j, k - 1}, {i, j, k + 1}};
+    const Metric ma = Metric::from_length_form(t_[a]);
+    const double ratio =
+        std::exp(edge_log_ratio_from(params_, beta, t_[a], ma.inverse_length_form()));
     for (const auto& q : nb) {
       if (q[0] < 0 || q[1] < 0 || q[2] < 0 || q[0] >= n_ || q[1] >= n_ || q[2] >= n_) continue;
       const std::size_t b = id(q[0], q[1], q[2]);
-      const Metric mb = bound_by_gradation(node_position(a), Metric::from_length_form(t_[a]),
-                                           node_position(b), Metric::from_length_form(t_[b]),
-                                           beta);
+      const Metric mb = bound_by_gradation(node_position(a), ma, node_position(b),
+                                           Metric::from_length_form(t_[b]), ratio);
       if ((mb.length_form() - t_[b]).norm() > 1e-9 * t_[b].norm()) {
         t_[b] = mb.length_form();
         heap.emplace(smallest(b), b);
