@@ -29,8 +29,11 @@ int main(int argc, char** argv) {
   CLI::App app{"Times control-space construction, queries and incremental updates"};
   std::string file;
   bool skip_ave = false;
+  bool only_queries_update = false;
   app.add_option("file", file, "Mesh file")->required();
   app.add_flag("--skip-ave", skip_ave, "Do not time the AVE build (slow on large meshes)");
+  app.add_flag("--only-queries-update", only_queries_update,
+               "Time only the queries and the update against a rebuild (for profiling)");
   CLI11_PARSE(app, argc, argv);
 
   acsmesh::PreparedMesh prepared = acsmesh::prepare_mesh(acsmesh::read_mesh_file(file));
@@ -44,6 +47,7 @@ int main(int argc, char** argv) {
               g.sources.size());
 
   for (auto method : {acsmesh::BuildMethod::kIntersection, acsmesh::BuildMethod::kAverage}) {
+    if (only_queries_update) break;
     if (skip_ave && method == acsmesh::BuildMethod::kAverage) continue;
     const char* name = method == acsmesh::BuildMethod::kIntersection ? "INT" : "AVE";
     acsmesh::OctreeControlSpace cs(bbox, cp);
@@ -62,7 +66,7 @@ int main(int argc, char** argv) {
   }
 
   // Gradation alone: insert without smoothing, then smooth.
-  {
+  if (!only_queries_update) {
     acsmesh::OctreeControlSpace cs(bbox, cp);
     auto t0 = Clock::now();
     cs.update(g.sources, false);
@@ -97,6 +101,14 @@ int main(int argc, char** argv) {
     s.position = points[rng() % points.size()];
     s.metric = acsmesh::Metric::isotropic(0.5 * cs.metric_at(s.position).sizes()(0));
     extra.push_back(s);
+  }
+  {
+    acsmesh::OctreeControlSpace split_phases = cs.clone();
+    t0 = Clock::now();
+    const auto ins = split_phases.update(extra, false);
+    const double t_ins = since(t0);
+    std::printf("update phases: insertion without smoothing %.4f s (%zu nodes changed, %zu splits)\n",
+                t_ins, ins.nodes_changed, ins.leaves_split);
   }
   acsmesh::OctreeControlSpace live = cs.clone();
   t0 = Clock::now();

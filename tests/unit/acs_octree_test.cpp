@@ -282,3 +282,29 @@ TEST(AcsOctree, InvalidParametersAreRejectedWithTheirName) {
 
 }  // namespace
 }  // namespace acsmesh
+
+namespace acsmesh {
+namespace {
+
+TEST(AcsOctreeQueries, SortedBatchEqualsSingleQueriesInsideAndOutsideTheBox) {
+  // The batched path visits points in Morton order with a leaf cache; results must land at
+  // their own index and equal the single-point query exactly, also for clamped points.
+  ControlSpaceParameters p;
+  p.h_max = 0.2;
+  p.h_min = 1e-4;
+  OctreeControlSpace cs(testing::unit_box(), p);
+  cs.build(testing::sphere_sources(800, 61, 0.01), BuildMethod::kIntersection);
+  std::mt19937_64 rng(62);
+  const Eigen::AlignedBox3d wide(Eigen::Vector3d::Constant(-0.2), Eigen::Vector3d::Constant(1.2));
+  std::vector<Eigen::Vector3d> pts(5000);
+  for (auto& x : pts) x = testing::random_point(rng, wide);
+  pts[7] = Eigen::Vector3d(std::nan(""), 0.5, 0.5);
+  std::vector<Metric> out(pts.size());
+  cs.metric_at(pts, out);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    ASSERT_EQ(out[i].length_form(), cs.metric_at(pts[i]).length_form()) << "point " << i;
+  }
+}
+
+}  // namespace
+}  // namespace acsmesh

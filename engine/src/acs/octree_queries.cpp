@@ -2,7 +2,11 @@
 // in the leaf or, next to finer leaves, in the octant of its virtual subdivision (continuous
 // across levels, see docs/control-space.md "continuity").
 
+#include <algorithm>
+#include <array>
+#include <cstdint>
 #include <stdexcept>
+#include <vector>
 
 #include "acsmesh/metric_interpolation.hpp"
 #include "acsmesh/octree_control_space.hpp"
@@ -11,6 +15,16 @@
 namespace acsmesh {
 
 namespace {
+
+// The 10 low bits of v spread to every third bit (Morton interleaving).
+std::uint64_t spread_bits(std::uint32_t v) {
+  std::uint64_t x = v & 1023u;
+  x = (x | (x << 16)) & 0x030000FFull;
+  x = (x | (x << 8)) & 0x0300F00Full;
+  x = (x | (x << 4)) & 0x030C30C3ull;
+  x = (x | (x << 2)) & 0x09249249ull;
+  return x;
+}
 
 Metric log_euclidean_at(const acs::OctreeData& d, const Eigen::Vector3d& p) {
   const Eigen::Vector3d g = d.to_lattice(p);
@@ -61,9 +75,57 @@ void OctreeControlSpace::metric_at(std::span<const Eigen::Vector3d> p, std::span
     return;
   }
   const acs::OctreeData& d = *d_;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Eigen::Vector3d g = d.to_lattice(p[i]);
-    out[i] = Metric::from_length_form(d.value_in_leaf(d.locate(g), g));
+  const std::size_t n = p.size();
+  // Small batches: sorting would cost more than the cache misses it saves.
+  if (n < 512 || n > 0xffffffffu) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d g = d.to_lattice(p[i]);
+      out[i] = Metric::from_length_form(d.value_in_leaf(d.locate(g), g));
+    }
+    return;
+  }
+  // Visit the points in Morton order (10 bits per axis, one LSD radix sort of 3 passes) so that
+  // consecutive queries share leaves and nodes in cache, then scatter the results back.
+  std::vector<Eigen::Vector3d> g(n);
+  std::vector<std::uint64_t> order(n), tmp(n);
+  const double scale =
+      1023.0 / static_cast<double>(std::max({d.extent[0], d.extent[1], d.extent[2]}));
+  for (std::size_t i = 0; i < n; ++i) {
+    g[i] = d.to_lattice(p[i]);
+    std::uint64_t m = 0;
+    for (int k = 0; k < 3; ++k) m |= spread_bits(static_cast<std::uint32_t>(g[i](k) * scale)) << k;
+    order[i] = (m << 32) | i;
+  }
+  for (int pass = 0; pass < 3; ++pass) {
+    const int shift = 32 + 10 * pass;
+    std::array<std::uint32_t, 1025> count{};
+    for (std::uint64_t v : order) ++count[((v >> shift) & 1023u) + 1];
+    for (int b = 0; b < 1024; ++b) count[b + 1] += count[b];
+    for (std::uint64_t v : order) tmp[count[(v >> shift) & 1023u]++] = v;
+    order.swap(tmp);
+  }
+  std::int32_t leaf = -1;
+  std::uint32_t lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  for (std::uint64_t v : order) {
+    const auto i = static_cast<std::size_t>(v & 0xffffffffu);
+    const Eigen::Vector3d& gi = g[i];
+    std::uint32_t q[3];
+    for (int k = 0; k < 3; ++k) {
+      const auto c = static_cast<std::uint32_t>(gi(k));
+      q[k] = c < d.extent[k] ? c : d.extent[k] - 1;
+    }
+    // Reuse the previous leaf while the point stays in it (no descent at all).
+    if (leaf < 0 || q[0] < lo[0] || q[0] >= hi[0] || q[1] < lo[1] || q[1] >= hi[1] ||
+        q[2] < lo[2] || q[2] >= hi[2]) {
+      leaf = d.locate(q[0], q[1], q[2]);
+      const acs::Cell& c = d.cells[leaf];
+      const std::uint32_t size = acs::OctreeData::cell_size(c.level);
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = c.origin[k];
+        hi[k] = c.origin[k] + size;
+      }
+    }
+    out[i] = Metric::from_length_form(d.value_in_leaf(leaf, gi));
   }
 }
 
