@@ -177,20 +177,43 @@ Eigen::Matrix3d OctreeData::value_in_leaf(std::int32_t leaf, const Eigen::Vector
   const double s = cell_size(c.level);
   double u[3];
   for (int k = 0; k < 3; ++k) u[k] = std::clamp((g(k) - c.origin[k]) / s, 0.0, 1.0);
-  if (c.sub < 0) {
-    const double x0 = 1.0 - u[0], y0 = 1.0 - u[1], z0 = 1.0 - u[2];
-    const std::array<double, 8> w{x0 * y0 * z0,     u[0] * y0 * z0,     x0 * u[1] * z0,
-                                  u[0] * u[1] * z0, x0 * y0 * u[2],     u[0] * y0 * u[2],
-                                  x0 * u[1] * u[2], u[0] * u[1] * u[2]};
-    Eigen::Matrix3d r = w[0] * t[c.corner[0]];
-    for (int i = 1; i < 8; ++i) r.noalias() += w[i] * t[c.corner[i]];
-    return r;
+  const double x0 = 1.0 - u[0], y0 = 1.0 - u[1], z0 = 1.0 - u[2];
+  const std::array<double, 8> w{x0 * y0 * z0,     u[0] * y0 * z0,     x0 * u[1] * z0,
+                                u[0] * u[1] * z0, x0 * y0 * u[2],     u[0] * y0 * u[2],
+                                x0 * u[1] * u[2], u[0] * u[1] * u[2]};
+  Eigen::Matrix3d r = w[0] * t[c.corner[0]];
+  for (int i = 1; i < 8; ++i) r.noalias() += w[i] * t[c.corner[i]];
+  if (c.sub < 0) return r;
+  // Virtual subdivision, written as a correction of the leaf's own trilinear value: with every
+  // octant corner derived, the octant's trilinear blend reproduces it exactly, so only the real
+  // nodes at child positions add w_i·(T_real − T_derived). Same field as stencil_in_leaf.
+  int o[3];
+  double v[3];
+  for (int k = 0; k < 3; ++k) {
+    o[k] = u[k] >= 0.5 ? 1 : 0;
+    v[k] = std::clamp(2.0 * u[k] - o[k], 0.0, 1.0);
   }
-  std::array<Eigen::Matrix3d, 8> values;
-  std::array<double, 8> weights;
-  stencil_in_leaf(leaf, g, values, weights);
-  Eigen::Matrix3d r = weights[0] * values[0];
-  for (int i = 1; i < 8; ++i) r.noalias() += weights[i] * values[i];
+  const Subdivision& sd = subdiv[c.sub];
+  for (int i = 0; i < 8; ++i) {
+    const int a[3] = {o[0] + (i & 1), o[1] + ((i >> 1) & 1), o[2] + ((i >> 2) & 1)};
+    if (((a[0] | a[1] | a[2]) & 1) == 0) continue;  // a leaf corner: real and not derived
+    const std::int32_t n = sd[a[0] + 3 * a[1] + 9 * a[2]];
+    if (n < 0) continue;
+    double wi = 1.0;
+    for (int k = 0; k < 3; ++k) wi *= ((i >> k) & 1) ? v[k] : 1.0 - v[k];
+    if (wi == 0.0) continue;
+    // Derived value: mean of the leaf corners whose bit matches a (a = 1: both bits).
+    Eigen::Matrix3d dv = Eigen::Matrix3d::Zero();
+    int m = 0;
+    for (int j = 0; j < 8; ++j) {
+      bool use = true;
+      for (int k = 0; k < 3; ++k) use = use && (a[k] == 1 || (a[k] == 2) == (((j >> k) & 1) == 1));
+      if (!use) continue;
+      dv += t[c.corner[j]];
+      ++m;
+    }
+    r.noalias() += wi * (t[n] - dv / m);
+  }
   return r;
 }
 
