@@ -1,9 +1,10 @@
 // End-to-end timing of control-space construction on a real mesh's metric sources: INT and
 // AVE builds (with and without gradation smoothing), leaves and bytes, batched query
 // throughput, and an incremental update of 1000 sources against a full rebuild, in one run.
-// Usage: bench_control_space_build [--skip-ave] FILE
+// All times are CPU seconds of the calling thread.
+// Usage: bench_control_space_build [--skip-ave] [--only-queries-update] FILE
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <random>
 #include <string>
@@ -18,10 +19,17 @@
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+// Thread CPU time: the machine is shared, and wall time under load says little about the code.
+// (Everything timed here runs on the calling thread.)
+struct Clock {
+  using time_point = double;
+  static double now() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+};
+double since(double t0) { return Clock::now() - t0; }
 
 }  // namespace
 

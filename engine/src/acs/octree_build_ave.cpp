@@ -25,6 +25,8 @@ constexpr std::size_t kReferenceSources = 8;
 // Near-duplicate merging is quadratic too; larger final leaves skip it (IDW copes with
 // coincident points through its distance floor).
 constexpr std::size_t kMergeLimit = 256;
+// Fraction of split_length below which a leaf's side no longer splits for disagreement.
+constexpr double kDisagreementSide = 0.5;
 
 struct Binned {
   std::vector<Metric> metric;
@@ -37,12 +39,16 @@ struct Binned {
 bool needs_split(const OctreeData& d, std::int32_t c, const std::vector<std::int32_t>& in,
                  const Binned& b) {
   const double size = OctreeData::cell_size(d.cells[c].level);
+  double side = 0.0;  // longest leaf side measured in any of its sources
   for (std::int32_t i : in) {
-    for (int k = 0; k < 3; ++k) {
-      if (b.tinv[i].col(k).norm() * size * d.unit(k) > d.params.split_length) return true;
-    }
+    for (int k = 0; k < 3; ++k) side = std::max(side, b.tinv[i].col(k).norm() * size * d.unit(k));
   }
-  if (in.size() < 2) return false;
+  if (side > d.params.split_length) return true;
+  // Disagreement only counts in leaves still longer than a requested element: below that the
+  // mesher sees the leaf as one element anyway, and on noisy curvature neighbouring sources
+  // always disagree, so this used to split until every source had its own leaf (bunny.off:
+  // depth 12 and 2.8x the leaves of INT).
+  if (in.size() < 2 || side <= kDisagreementSide * d.params.split_length) return false;
   const std::size_t refs = in.size() <= kAllPairsLimit ? in.size() : kReferenceSources;
   for (std::size_t r = 0; r < refs; ++r) {
     const std::size_t ri = in.size() <= kAllPairsLimit ? r : r * in.size() / refs;
