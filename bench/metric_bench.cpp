@@ -7,6 +7,8 @@
 #include "acsmesh/metric_nonconformity.hpp"
 
 #include <benchmark/benchmark.h>
+
+#include <Eigen/LU>
 #include <Eigen/Geometry>
 
 #include <array>
@@ -137,5 +139,32 @@ void BM_BoundByGradation(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_BoundByGradation);
+
+// The smoothing kernel on the same pairs, and on neighbour-like pairs (b = a grown by 30 %
+// plus a small rotated anisotropic part), the case gradation smoothing mostly meets.
+void BM_BoundLengthFormByGradation(benchmark::State& state) {
+  const Pool& p = pool();
+  const bool similar = state.range(0) != 0;
+  std::vector<Eigen::Matrix3d> ta(1024), tai(1024), tb(1024);
+  for (int j = 0; j < 1024; ++j) {
+    ta[j] = p.metrics[j].length_form();
+    tai[j] = ta[j].inverse();
+    tb[j] = similar ? 1.3 * ta[j] + 0.1 * ta[(j + 9) & 1023].norm() / 3.0 *
+                                        Eigen::Matrix3d::Identity()
+                    : p.metrics[(j + 9) & 1023].length_form();
+  }
+  std::size_t i = 0;
+  Eigen::Matrix3d out;
+  double lo = 0.0, hi = 0.0;
+  for (auto _ : state) {
+    const std::size_t j = i & 1023;
+    benchmark::DoNotOptimize(acsmesh::bound_length_form_by_gradation(
+        ta[j], tai[j], tb[j], 0.01 * p.vectors[j], std::log(2.0), out, lo, hi));
+    benchmark::DoNotOptimize(out.data());
+    ++i;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_BoundLengthFormByGradation)->Arg(0)->Arg(1);
 
 }  // namespace

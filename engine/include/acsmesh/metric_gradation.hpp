@@ -35,7 +35,7 @@ double axis_gradation_factor(const Eigen::Matrix3d& t, const Eigen::Matrix3d& t_
 // Fast bound_by_gradation on length forms for smoothing loops, with ta_inv = T_a⁻¹ given (a
 // loop reuses it over a's neighbours) and log_beta = ln β. Returns false when b already lies
 // inside grown(a) (up to 1e-10 relative: no change worth storing); otherwise writes b ∩ grown(a)
-// into out and its extreme sizes into h_lo, h_hi. Uses closed-form 3×3 eigen-solvers (≈10×
+// into out and its extreme sizes into h_lo, h_hi. Uses closed-form 3×3 eigen-solvers (≈4×
 // cheaper than intersect()'s SVDs) when b and grown(a) differ in size by less than 1e3 in
 // every direction and the result's anisotropy is below 1e3; otherwise intersect().
 bool bound_length_form_by_gradation(const Eigen::Matrix3d& ta, const Eigen::Matrix3d& ta_inv,
