@@ -8,8 +8,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include <Eigen/LU>
 #include <Eigen/Geometry>
+#include <Eigen/LU>
 
 #include <array>
 #include <random>
@@ -149,9 +149,9 @@ void BM_BoundLengthFormByGradation(benchmark::State& state) {
   for (int j = 0; j < 1024; ++j) {
     ta[j] = p.metrics[j].length_form();
     tai[j] = ta[j].inverse();
-    tb[j] = similar ? 1.3 * ta[j] + 0.1 * ta[(j + 9) & 1023].norm() / 3.0 *
-                                        Eigen::Matrix3d::Identity()
-                    : p.metrics[(j + 9) & 1023].length_form();
+    tb[j] = similar
+                ? 1.3 * ta[j] + 0.1 * ta[(j + 9) & 1023].norm() / 3.0 * Eigen::Matrix3d::Identity()
+                : p.metrics[(j + 9) & 1023].length_form();
   }
   std::size_t i = 0;
   Eigen::Matrix3d out;

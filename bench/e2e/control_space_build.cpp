@@ -4,8 +4,8 @@
 // All times are CPU seconds of the calling thread.
 // Usage: bench_control_space_build [--skip-ave] [--only-queries-update] FILE
 #include <algorithm>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <random>
 #include <string>
 #include <vector>
@@ -29,7 +29,9 @@ struct Clock {
     return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
   }
 };
-double since(double t0) { return Clock::now() - t0; }
+double since(double t0) {
+  return Clock::now() - t0;
+}
 
 }  // namespace
 
@@ -115,8 +117,9 @@ int main(int argc, char** argv) {
     t0 = Clock::now();
     const auto ins = split_phases.update(extra, false);
     const double t_ins = since(t0);
-    std::printf("update phases: insertion without smoothing %.4f s (%zu nodes changed, %zu splits)\n",
-                t_ins, ins.nodes_changed, ins.leaves_split);
+    std::printf(
+        "update phases: insertion without smoothing %.4f s (%zu nodes changed, %zu splits)\n",
+        t_ins, ins.nodes_changed, ins.leaves_split);
   }
   acsmesh::OctreeControlSpace live = cs.clone();
   t0 = Clock::now();

@@ -3,10 +3,10 @@
 #include "acsmesh/octree_control_space.hpp"
 #include "acsmesh/uniform_grid_control_space.hpp"
 
+#include "acs_test_support.hpp"
 #include "acsmesh/metric_gradation.hpp"
 #include "acsmesh/metric_length.hpp"
 #include "acsmesh/metric_nonconformity.hpp"
-#include "acs_test_support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -99,7 +99,8 @@ TEST(AcsGradation, BoundedAlongRandomSegmentsForIsotropicFields) {
   std::vector<MetricSource> s = sphere_sources(400, 21, 0.01);
   for (auto& x : s) x.metric = Metric::isotropic(x.metric.sizes()(0));
   std::mt19937_64 rng(22);
-  for (int i = 0; i < 40; ++i) s.push_back({testing::random_point(rng, unit_box()), Metric::isotropic(0.003)});
+  for (int i = 0; i < 40; ++i)
+    s.push_back({testing::random_point(rng, unit_box()), Metric::isotropic(0.003)});
   for (BuildMethod method : {BuildMethod::kIntersection, BuildMethod::kAverage}) {
     OctreeControlSpace cs(unit_box(), params());
     cs.build(s, method);
@@ -127,11 +128,11 @@ TEST(AcsGradation, OctreeBoundedAlongRandomSegmentsForAnisotropicFields) {
       OctreeControlSpace cs(unit_box(), params());
       cs.build(s, method);
       const SegmentWorst worst = worst_segment_gradation(cs, 31 + set);
-      EXPECT_LE(worst.local, cs.parameters().beta * 1.01) << "set " << set << " method "
-                                                          << int(method);
+      EXPECT_LE(worst.local, cs.parameters().beta * 1.01)
+          << "set " << set << " method " << int(method);
       EXPECT_LE(worst.global, cs.parameters().beta * 1.01) << "set " << set;
-      std::cout << "octree set " << set << " method " << int(method) << ": local "
-                << worst.local << " global " << worst.global << "\n";
+      std::cout << "octree set " << set << " method " << int(method) << ": local " << worst.local
+                << " global " << worst.global << "\n";
     }
     ++set;
   }
@@ -144,8 +145,8 @@ TEST(AcsGradation, UniformGridBoundedAlongRandomSegmentsForAnisotropicFields) {
       UniformGridControlSpace cs(unit_box(), params(), 41);
       cs.build(s, method);
       const SegmentWorst worst = worst_segment_gradation(cs, 37 + set);
-      EXPECT_LE(worst.local, cs.parameters().beta * 1.01) << "set " << set << " method "
-                                                          << int(method);
+      EXPECT_LE(worst.local, cs.parameters().beta * 1.01)
+          << "set " << set << " method " << int(method);
       EXPECT_LE(worst.global, cs.parameters().beta * 1.01) << "set " << set;
       std::cout << "grid set " << set << " method " << int(method) << ": local " << worst.local
                 << " global " << worst.global << "\n";
@@ -199,8 +200,7 @@ double heap_vs_sweeps(const std::vector<MetricSource>& sources) {
         const double ratio = std::exp(edge_log_ratio_from(
             cs.parameters(), e.beta, m[a].length_form(), m[a].inverse_length_form()));
         const Metric nb = bound_by_gradation(x[a], m[a], x[b], m[b], ratio);
-        if ((nb.length_form() - m[b].length_form()).norm() >
-            1e-12 * m[b].length_form().norm()) {
+        if ((nb.length_form() - m[b].length_form()).norm() > 1e-12 * m[b].length_form().norm()) {
           m[b] = nb;
           changed = true;
         }
@@ -249,8 +249,8 @@ TEST(AcsGradation, IncrementalUpdateMatchesRebuildAndStaysLocal) {
   // Same field at every source and at points near the sphere, within δ_T <= 0.25.
   double worst = 0.0;
   for (const auto& s : all) {
-    worst = std::max(worst, nonconformity_length_form(live.metric_at(s.position),
-                                                      full.metric_at(s.position)));
+    worst = std::max(
+        worst, nonconformity_length_form(live.metric_at(s.position), full.metric_at(s.position)));
   }
   EXPECT_LE(worst, 0.25);
   RecordProperty("worst_delta_incremental_vs_rebuild", std::to_string(worst));

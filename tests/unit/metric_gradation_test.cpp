@@ -119,8 +119,8 @@ TEST(MetricGradation, FastLengthFormBoundAgreesWithTheReferenceBound) {
     Eigen::Matrix3d out;
     double lo = 0.0, hi = 0.0;
     const Eigen::Matrix3d ta = a.length_form();
-    const bool did = bound_length_form_by_gradation(ta, ta.inverse(), b.length_form(), e, lb,
-                                                    out, lo, hi);
+    const bool did =
+        bound_length_form_by_gradation(ta, ta.inverse(), b.length_form(), e, lb, out, lo, hi);
     const Metric ref = bound_by_gradation(Eigen::Vector3d::Zero(), a, e, b, std::exp(lb));
     if (!did) {
       ++unchanged;
@@ -139,9 +139,9 @@ TEST(MetricGradation, FastLengthFormBoundAgreesWithTheReferenceBound) {
 
 TEST(MetricGradation, AxisFactorIsRootThreeForIsotropicAndBoundsEveryDirection) {
   MetricSampler rs(706);
-  EXPECT_NEAR(axis_gradation_factor(Eigen::Matrix3d::Identity() * 3.0,
-                                    Eigen::Matrix3d::Identity() / 3.0),
-              std::sqrt(3.0), 1e-12);
+  EXPECT_NEAR(
+      axis_gradation_factor(Eigen::Matrix3d::Identity() * 3.0, Eigen::Matrix3d::Identity() / 3.0),
+      std::sqrt(3.0), 1e-12);
   for (int i = 0; i < 500; ++i) {
     const Metric m = rs.metric(i % 2 ? 100.0 : 3.0);
     const Eigen::Matrix3d t = m.length_form(), ti = t.inverse();
