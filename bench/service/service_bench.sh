@@ -22,11 +22,11 @@ secs() { "$py" -c "print(f'{$2 - $1:.3f}')"; }
 for mesh in "$@"; do
   name=$(basename "$mesh")
   echo "== $name"
-  t0=$(now); "$bin/acsmesh" remesh "$mesh" -o "$tmp/local.obj" --quiet --no-quality >/dev/null; t1=$(now)
+  t0=$(now); "$bin/acsmesh" remesh "$mesh" -o "$tmp/local.obj" --quiet >/dev/null; t1=$(now)
   "$bin/acsmesh" remesh "$mesh" -o "$tmp/remote.obj" --server "$addr" --quiet >/dev/null; t2=$(now)
   local_s=$(secs "$t0" "$t1"); remote_s=$(secs "$t1" "$t2")
-  echo "remesh in-process ${local_s} s, through the service ${remote_s} s (includes the" \
-    "server's quality report), overhead $("$py" -c "print(f'{100 * ($remote_s / $local_s - 1):.1f}')") %"
+  echo "remesh in-process ${local_s} s, through the service ${remote_s} s (both with the" \
+    "quality report), overhead $("$py" -c "print(f'{100 * ($remote_s / $local_s - 1):.1f}')") %"
 
   s=$("$bin/acsmesh" session create --server "$addr" --id-only)
   t0=$(now); "$bin/acsmesh" upload "$s" "$mesh" --server "$addr" >/dev/null; t1=$(now)
