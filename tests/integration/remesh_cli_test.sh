@@ -53,7 +53,7 @@ remesh_and_check t1 "$tmp/t1.obj" 1 0 ""
 remesh_and_check t1_iso "$tmp/t1.obj" 1 1 "" --max-anisotropy 1
 remesh_and_check camelhead "$data/camelhead.off" 0 0 "hausdorff"
 if [ -f "$shared/bunny.off" ]; then
-  remesh_and_check bunny "$shared/bunny.off" 1 0 "inverted"
+  remesh_and_check bunny "$shared/bunny.off" 1 0 ""
 else
   echo "SKIP: bunny.off needs ../shared/data/meshes beside the project"
 fi

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+#include <span>
+
 #include "acsmesh/mesh_summary.hpp"
 #include "acsmesh/prepared_mesh.hpp"
 #include "prep_test_support.hpp"
@@ -143,6 +147,37 @@ TEST(PrepFeatures, RaisedPointCreasesIntoAStarOfChains) {
     sharp_at_centre += (p.edge_flags[p.mesh.edge_handle(h).idx()] & kEdgeSharp) ? 1 : 0;
   EXPECT_GE(sharp_at_centre, 3);
   EXPECT_TRUE(p.is_corner(centre));
+}
+
+// A flat strip whose middle line a-b carries a point m almost on it: the cap (a, b, m) has a
+// noise normal (mostly along y) although the surface is flat.
+TEST(PrepFeatures, NearDegenerateCapMakesNoSharpEdges) {
+  PolygonSoup s;
+  s.points = {{0, 0, 0}, {2, 0, 0}, {1, 1e-6, 1e-5}, {1, -1, 0}, {1, 1, 0}};  // a b m c e
+  const std::uint32_t lower[3] = {0, 3, 1}, cap[3] = {0, 1, 2}, left[3] = {0, 2, 4},
+                      right[3] = {2, 1, 4};
+  for (const auto* f : {lower, cap, left, right}) s.add_face(std::span<const std::uint32_t>(f, 3));
+  const PreparedMesh p = prepare_mesh(std::move(s));
+  EXPECT_EQ(count_edges(p, kEdgeSharp), 0u);
+  EXPECT_EQ(p.report.sharp_candidates, 0u);
+}
+
+// A flat fan whose triangle (o, p1, p2) is turned over (p1 and p2 swapped in angle), as a bad
+// hole fill leaves it: its two spokes are folds, not creases.
+TEST(PrepFeatures, FoldedFlapMakesNoSharpEdges) {
+  PolygonSoup s;
+  s.points.emplace_back(0, 0, 0);
+  for (double degrees : {0.0, 70.0, 50.0, 120.0, 180.0, 240.0, 300.0}) {
+    const double r = degrees * std::numbers::pi / 180.0;
+    s.points.emplace_back(std::cos(r), std::sin(r), 0.0);
+  }
+  for (std::uint32_t i = 1; i <= 7; ++i) {
+    const std::uint32_t f[3] = {0, i, i % 7 + 1};
+    s.add_face(f);
+  }
+  const PreparedMesh p = prepare_mesh(std::move(s));
+  EXPECT_EQ(count_edges(p, kEdgeSharp), 0u);
+  EXPECT_EQ(p.report.sharp_candidates, 0u);
 }
 
 }  // namespace

@@ -6,6 +6,11 @@
 //     is still fairly creased: n0·n1 < cos_t + (1 − cos_t)/2, half way in cosine from the
 //     threshold to flat (0.75 ≈ 41° for 60°). Extension repeats from the new end vertex until
 //     no edge qualifies or the chain meets another feature edge.
+// Faces whose normal is noise are never a side of a candidate: near-degenerate faces (quality
+// 2√3·|Newell|/Σℓ² below kDegenerateQuality, i.e. angles of a few hundredths of a degree) and
+// folded flaps (a face turned over against at least two of its neighbours, as left by a bad
+// hole fill). Scanned meshes such as the bunny have both; as features they pinned corners
+// that the remesher could never move, leaving slivers and inverted triangles.
 
 #include <cmath>
 #include <deque>
@@ -17,10 +22,34 @@ namespace acsmesh::prep {
 namespace {
 
 constexpr double kContinueCos = 0.866;
+constexpr double kDegenerateQuality = 1e-3;
+constexpr double kFoldCos = -0.5;  // neighbours this opposed are folded onto each other
 
 Eigen::Vector3d pt(const PolyMesh& mesh, OpenMesh::VertexHandle v) {
   const OpenMesh::Vec3d& p = mesh.point(v);
   return {p[0], p[1], p[2]};
+}
+
+// 1 for faces whose normal says nothing about the surface: near-degenerate or folded flaps.
+std::vector<std::uint8_t> faces_with_noisy_normals(const PolyMesh& mesh,
+                                                   const std::vector<Eigen::Vector3d>& normals) {
+  std::vector<std::uint8_t> noisy(mesh.n_faces(), 0);
+  for (OpenMesh::FaceHandle f : mesh.faces()) {
+    Eigen::Vector3d newell = Eigen::Vector3d::Zero();
+    double sum_len2 = 0;
+    int opposed = 0;
+    for (OpenMesh::HalfedgeHandle h : mesh.fh_range(f)) {
+      const Eigen::Vector3d a = pt(mesh, mesh.from_vertex_handle(h));
+      const Eigen::Vector3d b = pt(mesh, mesh.to_vertex_handle(h));
+      newell += a.cross(b);
+      sum_len2 += (b - a).squaredNorm();
+      const OpenMesh::FaceHandle g = mesh.opposite_face_handle(h);
+      opposed += g.is_valid() && normals[f.idx()].dot(normals[g.idx()]) < kFoldCos;
+    }
+    const bool degenerate = !(2.0 * std::sqrt(3.0) * newell.norm() >= kDegenerateQuality * sum_len2);
+    noisy[f.idx()] = degenerate || opposed >= 2;
+  }
+  return noisy;
 }
 
 }  // namespace
@@ -32,12 +61,14 @@ void detect_sharp_edges(const PolyMesh& mesh, const std::vector<Eigen::Vector3d>
   const double cos_t = std::cos(options.sharp_angle_degrees * std::numbers::pi / 180.0);
   const double relaxed = cos_t + 0.5 * (1.0 - cos_t);
   const std::size_t ne = mesh.n_edges();
+  const std::vector<std::uint8_t> noisy = faces_with_noisy_normals(mesh, normals);
 
-  // n0·n1 of an interior edge; 2 (never sharp) on the boundary.
+  // n0·n1 of an interior edge; 2 (never sharp) on the boundary or beside a noisy face.
   const auto normal_dot = [&](std::size_t e) {
     const OpenMesh::FaceHandle f0 = mesh.face_handle(OpenMesh::HalfedgeHandle(2 * int(e)));
     const OpenMesh::FaceHandle f1 = mesh.face_handle(OpenMesh::HalfedgeHandle(2 * int(e) + 1));
     if (!f0.is_valid() || !f1.is_valid()) return 2.0;
+    if (noisy[f0.idx()] || noisy[f1.idx()]) return 2.0;
     return normals[f0.idx()].dot(normals[f1.idx()]);
   };
   const auto ends = [&](std::size_t e) {
