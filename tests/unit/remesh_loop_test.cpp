@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "acsmesh/input_error.hpp"
@@ -149,6 +151,44 @@ TEST(RemeshLoop, CamelheadKeepsItsBoundaryLoops) {
   EXPECT_LE(low, out.mesh.n_faces() / 1000);
   EXPECT_LE(testing::share_small_angles(out.mesh), 0.02);
   EXPECT_LE(testing::max_distance_to_input(out.mesh, *p.reference), 0.002 * p.prepared.diagonal);
+}
+
+// A flat 1×1 plate whose boundary turns by 50° (not a corner) at a tip pulled out of its bottom
+// side; at size 0.2 collapses and smoothing used to slide the tip away and cut it by ~0.02.
+TEST(RemeshLoop, BoundaryTurnBelowTheCornerAngleIsNotCut) {
+  const int n = 20;
+  const double tip = 0.05 * std::tan(25.0 * M_PI / 180.0);
+  PolygonSoup soup;
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) {
+      soup.points.emplace_back(0.05 * i, (i == n / 2 && j == 0) ? -tip : 0.05 * j, 0.0);
+    }
+  }
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const std::uint32_t a = j * (n + 1) + i, b = a + 1, c = a + n + 2, d = a + n + 1;
+      const std::uint32_t t0[3] = {a, b, c}, t1[3] = {a, c, d};
+      soup.add_face(t0);
+      soup.add_face(t1);
+    }
+  }
+  auto p = testing::uniform_pipeline(std::move(soup), 0.2);
+  const RemeshParameters params;
+  const RemeshResult out = testing::run_remesh(p, params);
+  const TriMesh& m = out.mesh;
+  EXPECT_GT(out.stats.collapses, 0u);
+  EXPECT_EQ(boundary_loops(m), 1);
+  const Eigen::Vector3d q(0.5, -tip, 0.0);
+  double nearest = 1e9;
+  for (auto e : m.edges()) {
+    if (!m.is_boundary(e)) continue;
+    const auto h = m.halfedge_handle(e, 0);
+    const Eigen::Vector3d a = to_eigen(m.point(m.from_vertex_handle(h)));
+    const Eigen::Vector3d b = to_eigen(m.point(m.to_vertex_handle(h)));
+    const double t = std::clamp((q - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+    nearest = std::min(nearest, (a + t * (b - a) - q).norm());
+  }
+  EXPECT_LE(nearest, params.feature_chord_relative * p.prepared.diagonal * 1.0001);
 }
 
 TEST(RemeshLoop, SameOutputForOneAndTwoThreads) {

@@ -25,6 +25,10 @@ struct RemeshParameters {
   double hausdorff_tolerance = 0;  // absolute distance; 0 = no guard beyond the projection
   double min_quality = 0.05;       // no operation creates a metric α below this unless it improves
   double max_normal_angle_degrees = 60;  // max angle of a triangle normal from the reference
+  // A feature edge may cut its curve's input chain by at most this × D (the bounding-box
+  // diagonal) when hausdorff_tolerance is 0, else by hausdorff_tolerance: collapses and smoothing
+  // would otherwise cut sharp turns of boundaries that are not corners.
+  double feature_chord_relative = 1e-3;
 
   // Throws InputError(kInvalidParameter, "remesh parameters", <field>) when inconsistent.
   void validate() const;

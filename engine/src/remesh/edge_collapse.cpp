@@ -70,6 +70,11 @@ double collapse_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h) {
     const Eigen::Vector3d pw = s.pos(w);
     if (RemeshState::metric_length(d1.tinv, s.vd(w).tinv, p1, pw) > limit) return -1.0;
     if (!s.near_input(0.5 * (p1 + pw), d1.triangle)) return -1.0;
+    // v0's other curve edge becomes v1-w: it must not cut the curve.
+    if (feature_edge && s.is_feature(e) &&
+        !s.feature_chord_ok(s.ed(e).curve, p1, d1, pw, s.vd(w))) {
+      return -1.0;
+    }
   }
   return worst;
 }

@@ -36,6 +36,9 @@ void RemeshParameters::validate() const {
   if (!(std::isfinite(hausdorff_tolerance) && hausdorff_tolerance >= 0)) {
     fail("hausdorff_tolerance", "must be a finite number >= 0");
   }
+  if (!(std::isfinite(feature_chord_relative) && feature_chord_relative >= 0)) {
+    fail("feature_chord_relative", "must be a finite number >= 0");
+  }
   if (!(min_quality >= 0 && min_quality < 1)) fail("min_quality", "must be in [0, 1)");
   if (!(max_normal_angle_degrees > 0 && max_normal_angle_degrees < 90)) {
     fail("max_normal_angle_degrees", "must be in (0, 90)");
@@ -94,6 +97,8 @@ RemeshResult remesh(const TriangulatedMesh& start, const ReferenceGeometry& refe
     throw std::invalid_argument("remesh: start mesh does not match its flags or reference");
   }
   remesh_ops::RemeshState s(start.mesh, reference, cs, params);
+  s.input_points.reserve(start.mesh.n_vertices());
+  for (auto v : start.mesh.vertices()) s.input_points.push_back(to_eigen(start.mesh.point(v)));
   initialise(s, start);
   RemeshStats stats;
   auto report = [&](double fraction) {

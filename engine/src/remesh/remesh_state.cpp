@@ -2,6 +2,7 @@
 
 #include "remesh/remesh_state.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace acsmesh::remesh_ops {
@@ -12,7 +13,10 @@ RemeshState::RemeshState(TriMesh m, const ReferenceGeometry& reference, const Co
       ref(reference),
       cs(control),
       p(params),
-      cos_max_normal_angle(std::cos(params.max_normal_angle_degrees * M_PI / 180.0)) {
+      cos_max_normal_angle(std::cos(params.max_normal_angle_degrees * M_PI / 180.0)),
+      feature_chord_tolerance(params.hausdorff_tolerance > 0
+                                  ? params.hausdorff_tolerance
+                                  : params.feature_chord_relative * reference.diagonal()) {
   mesh.request_vertex_status();
   mesh.request_edge_status();
   mesh.request_face_status();
@@ -74,6 +78,45 @@ double RemeshState::face_alpha(OpenMesh::FaceHandle f) const {
   const auto a = *it, b = *++it, c = *++it;
   Eigen::Vector3d rn = vd(a).normal + vd(b).normal + vd(c).normal;
   return alpha(pos(a), pos(b), pos(c), (vd(a).tinv + vd(b).tinv + vd(c).tinv) / 3.0, rn);
+}
+
+namespace {
+
+double distance_to_segment(const Eigen::Vector3d& q, const Eigen::Vector3d& a,
+                           const Eigen::Vector3d& b) {
+  const Eigen::Vector3d ab = b - a;
+  const double l2 = ab.squaredNorm();
+  const double t = l2 > 0 ? std::clamp((q - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - q).norm();
+}
+
+}  // namespace
+
+bool RemeshState::feature_chord_ok(std::uint32_t curve, const Eigen::Vector3d& a,
+                                   const VertexData& da, const Eigen::Vector3d& b,
+                                   const VertexData& db) const {
+  if (curve == kNoCurve || !(feature_chord_tolerance > 0)) return true;
+  const std::vector<std::uint32_t>& chain = ref.curve_vertices(curve);
+  if (chain.size() < 3) return true;
+  const std::uint32_t sa =
+      ref.project_to_curve(curve, a, da.curve == curve ? da.segment : kNoSegment).segment;
+  const std::uint32_t sb =
+      ref.project_to_curve(curve, b, db.curve == curve ? db.segment : kNoSegment).segment;
+  // Chain vertices strictly inside the span: segment i runs chain[i] .. chain[i+1]; a closed
+  // chain (first repeated last) is walked the shorter way round.
+  const std::size_t segments = chain.size() - 1;
+  std::size_t lo = std::min(sa, sb), hi = std::max(sa, sb);
+  if (lo >= segments || hi >= segments) return true;
+  std::size_t first = lo + 1, count = hi - lo;
+  if (ref.curve_is_closed(curve) && 2 * (hi - lo) > segments) {
+    first = hi + 1;
+    count = segments - (hi - lo);
+  }
+  for (std::size_t k = 0; k < count; ++k) {
+    const Eigen::Vector3d& q = input_points[chain[(first + k) % segments]];
+    if (distance_to_segment(q, a, b) > feature_chord_tolerance) return false;
+  }
+  return true;
 }
 
 bool RemeshState::near_input(const Eigen::Vector3d& q, std::uint32_t hint) const {

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "acsmesh/control_space.hpp"
 #include "acsmesh/mesh_types.hpp"
@@ -39,6 +40,8 @@ class RemeshState {
   const ControlSpace& cs;
   const RemeshParameters& p;
   double cos_max_normal_angle;
+  double feature_chord_tolerance;              // absolute, see RemeshParameters
+  std::vector<Eigen::Vector3d> input_points;  // of the triangulated input (curve chains index it)
   OpenMesh::VPropHandleT<VertexData> vdata;
   OpenMesh::EPropHandleT<EdgeData> edata;
 
@@ -71,6 +74,10 @@ class RemeshState {
                    const VertexData& da, const VertexData& db, const VertexData& dc,
                    double& quality) const;
   double face_alpha(OpenMesh::FaceHandle f) const;
+  // Whether a feature edge a-b on `curve` stays within the chord tolerance of the curve's input
+  // chain between the two ends (da/db give segment hints for ends on that curve).
+  bool feature_chord_ok(std::uint32_t curve, const Eigen::Vector3d& a, const VertexData& da,
+                        const Eigen::Vector3d& b, const VertexData& db) const;
   // Whether p is within the Hausdorff tolerance of the input (always true without one).
   bool near_input(const Eigen::Vector3d& p, std::uint32_t hint) const;
   // Vertex data for a point placed on the reference (metric looked up at the point).

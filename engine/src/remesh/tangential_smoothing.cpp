@@ -40,6 +40,14 @@ bool try_move(RemeshState& s, OpenMesh::VertexHandle v, const Eigen::Vector3d& q
     new_worst = std::min(new_worst, a);
   }
   if (new_worst < std::min(old_worst, kQualityFloor)) return false;
+  // A curve vertex's feature edges must not cut the curve (a sharp turn of a boundary).
+  if (dq.curve != kNoCurve) {
+    for (auto h : m.voh_range(v)) {
+      const EdgeData& ed = s.ed(m.edge_handle(h));
+      const auto w = m.to_vertex_handle(h);
+      if (ed.flags != 0 && !s.feature_chord_ok(ed.curve, q, dq, s.pos(w), s.vd(w))) return false;
+    }
+  }
   if (s.p.hausdorff_tolerance > 0) {
     for (auto w : m.vv_range(v)) {
       if (!s.near_input(0.5 * (q + s.pos(w)), dq.triangle)) return false;
