@@ -46,7 +46,8 @@ std::vector<std::uint8_t> faces_with_noisy_normals(const PolyMesh& mesh,
       const OpenMesh::FaceHandle g = mesh.opposite_face_handle(h);
       opposed += g.is_valid() && normals[f.idx()].dot(normals[g.idx()]) < kFoldCos;
     }
-    const bool degenerate = !(2.0 * std::sqrt(3.0) * newell.norm() >= kDegenerateQuality * sum_len2);
+    const bool degenerate =
+        !(2.0 * std::sqrt(3.0) * newell.norm() >= kDegenerateQuality * sum_len2);
     noisy[f.idx()] = degenerate || opposed >= 2;
   }
   return noisy;

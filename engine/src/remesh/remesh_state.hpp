@@ -40,7 +40,7 @@ class RemeshState {
   const ControlSpace& cs;
   const RemeshParameters& p;
   double cos_max_normal_angle;
-  double feature_chord_tolerance;              // absolute, see RemeshParameters
+  double feature_chord_tolerance;             // absolute, see RemeshParameters
   std::vector<Eigen::Vector3d> input_points;  // of the triangulated input (curve chains index it)
   OpenMesh::VPropHandleT<VertexData> vdata;
   OpenMesh::EPropHandleT<EdgeData> edata;
