@@ -13,7 +13,7 @@ namespace {
 struct Surface {
   std::vector<Eigen::Vector3d> points;
   std::vector<std::array<std::uint32_t, 3>> triangles;
-  std::vector<Eigen::Vector3d> queries;
+  std::vector<Eigen::Vector3d> near, far;  // within ~0.02 of the surface; anywhere in the box
 };
 
 // n×n quads split in two (2n² triangles) on a torus with a ripple, so boxes overlap unevenly.
@@ -41,12 +41,9 @@ const Surface& surface() {
     std::uniform_real_distribution<double> d(-3.2, 3.2);
     std::normal_distribution<double> g(0, 0.02);
     for (int k = 0; k < 4096; ++k) {
-      if (k % 4 == 0) {
-        out.queries.emplace_back(d(rng), d(rng), 0.3 * d(rng));
-      } else {
-        const auto& p = out.points[(k * 7919) % out.points.size()];
-        out.queries.push_back(p + Eigen::Vector3d(g(rng), g(rng), g(rng)));
-      }
+      out.far.emplace_back(d(rng), d(rng), 0.3 * d(rng));
+      const auto& p = out.points[(k * 7919) % out.points.size()];
+      out.near.push_back(p + Eigen::Vector3d(g(rng), g(rng), g(rng)));
     }
     return out;
   }();
@@ -63,15 +60,17 @@ void BM_TriangleBvhBuild(benchmark::State& state) {
 }
 BENCHMARK(BM_TriangleBvhBuild)->Unit(benchmark::kMillisecond);
 
+// Arg 0: queries near the surface (projection, Hausdorff samples); 1: anywhere in the box.
 void BM_TriangleBvhQuery(benchmark::State& state) {
   const Surface& s = surface();
   const acsmesh::TriangleBvh bvh(s.points, s.triangles);
+  const auto& queries = state.range(0) == 0 ? s.near : s.far;
   std::size_t i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(bvh.closest_point(s.queries[i++ & 4095]));
+    benchmark::DoNotOptimize(bvh.closest_point(queries[i++ & 4095]));
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_TriangleBvhQuery);
+BENCHMARK(BM_TriangleBvhQuery)->Arg(0)->Arg(1);
 
 }  // namespace
