@@ -181,6 +181,12 @@ TEST(TriangleBvh, WithinRadiusAndConcurrentQueries) {
   EXPECT_EQ(sequential, parallel);
 }
 
+TEST(TriangleBvh, RejectsIndicesOutOfRange) {
+  std::vector<Eigen::Vector3d> p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  EXPECT_THROW(TriangleBvh(p, {{0, 1, 3}}), std::invalid_argument);
+  EXPECT_NO_THROW(TriangleBvh(p, {{0, 1, 2}}));
+}
+
 TEST(TriangleBvh, EmptySet) {
   const TriangleBvh bvh;
   EXPECT_TRUE(bvh.empty());

@@ -31,7 +31,7 @@ SurfacePoint closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Ve
 class TriangleBvh {
  public:
   TriangleBvh() = default;
-  // Triangles index points; precondition: every index < points.size().
+  // Triangles index points; std::invalid_argument when an index is >= points.size().
   TriangleBvh(std::vector<Eigen::Vector3d> points,
               std::vector<std::array<std::uint32_t, 3>> triangles);
   // All vertices of mesh (same indices) and its non-deleted faces; source_face() maps back.

@@ -4,6 +4,7 @@
 #include <cassert>
 #include <limits>
 #include <numeric>
+#include <stdexcept>
 #include <utility>
 
 namespace acsmesh {
@@ -97,6 +98,11 @@ SurfacePoint closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Ve
 TriangleBvh::TriangleBvh(std::vector<Eigen::Vector3d> points,
                          std::vector<std::array<std::uint32_t, 3>> triangles)
     : points_(std::move(points)), triangles_(std::move(triangles)) {
+  for (const auto& t : triangles_) {
+    if (t[0] >= points_.size() || t[1] >= points_.size() || t[2] >= points_.size()) {
+      throw std::invalid_argument("TriangleBvh: triangle corner index out of range");
+    }
+  }
   build();
 }
 
