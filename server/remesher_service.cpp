@@ -188,9 +188,11 @@ std::size_t session_memory(const SessionState& st) {
   return bytes;
 }
 
-// Streams bytes as DataChunks of at most kMaxChunkBytes; the first carries size and CRC-32.
-void send_chunks(grpc::ServerContext* ctx, grpc::ServerWriter<v1::DataChunk>* writer,
-                 std::string_view bytes, v1::MeshFormat format, CallRecord& rec) {
+// Streams bytes as DataChunks of at most kMaxChunkBytes (the first carries size and CRC-32),
+// each handed to write, which returns false once the client has gone away.
+template <class WriteChunk>
+void stream_chunks(grpc::ServerContext* ctx, std::string_view bytes, v1::MeshFormat format,
+                   CallRecord& rec, WriteChunk&& write) {
   const std::uint32_t crc = crc32_update(0, bytes);
   std::size_t offset = 0;
   do {
@@ -204,33 +206,41 @@ void send_chunks(grpc::ServerContext* ctx, grpc::ServerWriter<v1::DataChunk>* wr
       chunk.set_crc32(crc);
       chunk.set_format(format);
     }
-    if (!writer->Write(chunk)) fail(StatusCode::CANCELLED, "the client went away during the download");
+    if (!write(std::move(chunk))) {
+      fail(StatusCode::CANCELLED, "the client went away during the download");
+    }
     offset += n;
     rec.bytes_out += n;
   } while (offset < bytes.size());
 }
 
-// The same chunking as send_chunks, each chunk wrapped as a RemeshEvent.
+void send_chunks(grpc::ServerContext* ctx, grpc::ServerWriter<v1::DataChunk>* writer,
+                 std::string_view bytes, v1::MeshFormat format, CallRecord& rec) {
+  stream_chunks(ctx, bytes, format, rec,
+                [&](v1::DataChunk&& chunk) { return writer->Write(chunk); });
+}
+
+// The result of Remesh: the same chunks, each wrapped as a RemeshEvent.
 void send_remesh_chunks(grpc::ServerContext* ctx, grpc::ServerWriter<v1::RemeshEvent>* writer,
                         std::string_view bytes, v1::MeshFormat format, CallRecord& rec) {
-  const std::uint32_t crc = crc32_update(0, bytes);
-  std::size_t offset = 0;
-  do {
-    check_not_cancelled(ctx, "sending the result");
-    const std::size_t n = std::min(kMaxChunkBytes, bytes.size() - offset);
+  stream_chunks(ctx, bytes, format, rec, [&](v1::DataChunk&& chunk) {
     v1::RemeshEvent e;
-    v1::DataChunk* chunk = e.mutable_mesh_chunk();
-    chunk->set_offset(offset);
-    chunk->set_data(bytes.data() + offset, n);
-    if (offset == 0) {
-      chunk->set_total_size(bytes.size());
-      chunk->set_crc32(crc);
-      chunk->set_format(format);
-    }
-    if (!writer->Write(e)) fail(StatusCode::CANCELLED, "the client went away during the result");
-    offset += n;
-    rec.bytes_out += n;
-  } while (offset < bytes.size());
+    *e.mutable_mesh_chunk() = std::move(chunk);
+    return writer->Write(e);
+  });
+}
+
+// FAILED_PRECONDITION unless the session has a control space; with current, also unless it is
+// up to date with the parameters.
+void require_control_space(const SessionState& st, bool current) {
+  if (!st.control_space) {
+    fail(StatusCode::FAILED_PRECONDITION,
+         "the session has no control space: call BuildControlSpace first");
+  }
+  if (current && st.control_space_stale) {
+    fail(StatusCode::FAILED_PRECONDITION,
+         "the control space is stale after SetParameters: call BuildControlSpace again");
+  }
 }
 
 // The pipeline parameters of a session, with the same effective sizes as engine_options so
@@ -616,17 +626,14 @@ grpc::Status RemesherService::BuildControlSpace(grpc::ServerContext* ctx,
     if (method == v1::BUILD_METHOD_UNSPECIFIED) method = v1::BUILD_METHOD_INTERSECTION;
     v1::ReuseMode reuse = req->reuse() != v1::REUSE_MODE_UNSPECIFIED ? req->reuse() : st.parameters.reuse();
     if (reuse == v1::REUSE_MODE_UNSPECIFIED) reuse = v1::REUSE_MODE_FACE_ONLY;
-    EngineOptions o = engine_options(st.parameters, st.mesh->diagonal, config_.engine_threads);
-    o.sources.reuse = engine_reuse(reuse);
-    GeneratedSources g = generate_mesh_sources(*st.mesh, o.sources);
-    check_not_cancelled(ctx, "after the metric sources");
-    const auto t0 = std::chrono::steady_clock::now();
-    auto cs = std::make_unique<OctreeControlSpace>(bounding_box(st.mesh->mesh), o.control_space);
-    cs->build(g.sources, method == v1::BUILD_METHOD_AVERAGE ? BuildMethod::kAverage
-                                                            : BuildMethod::kIntersection);
-    const double build_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    PipelineParameters p =
+        pipeline_parameters(st.parameters, st.mesh->diagonal, config_.engine_threads);
+    p.method = method == v1::BUILD_METHOD_AVERAGE ? BuildMethod::kAverage
+                                                  : BuildMethod::kIntersection;
+    p.reuse = engine_reuse(reuse);
+    BuiltControlSpace built = build_octree_control_space(*st.mesh, p);
     check_not_cancelled(ctx, "after the control space");
+    std::unique_ptr<OctreeControlSpace> cs = std::move(built.space);
     const ControlSpaceStats cst = cs->stats();
     std::swap(st.control_space, cs);
     try {
@@ -638,17 +645,17 @@ grpc::Status RemesherService::BuildControlSpace(grpc::ServerContext* ctx,
     st.control_space_stale = false;
     ++st.control_space_version;
     v1::ControlSpaceStatistics* out = resp->mutable_statistics();
-    out->set_face_sources(g.stats.face_sources);
-    out->set_contour_sources(g.stats.contour_sources);
-    out->set_fits(g.stats.fits);
-    out->set_accepted_fits(g.stats.accepted_fits);
+    out->set_face_sources(built.sources.face_sources);
+    out->set_contour_sources(built.sources.contour_sources);
+    out->set_fits(built.sources.fits);
+    out->set_accepted_fits(built.sources.accepted_fits);
     out->set_leaves(cst.leaves);
     out->set_cells(cst.cells);
     out->set_nodes(cst.nodes);
     out->set_max_depth(cst.max_depth);
     out->set_bytes(cst.bytes);
-    out->set_sources_seconds(g.stats.seconds);
-    out->set_build_seconds(build_seconds);
+    out->set_sources_seconds(built.sources.seconds);
+    out->set_build_seconds(built.build_seconds);
     resp->set_control_space_version(st.control_space_version);
     resp->set_method(method);
     resp->set_reuse(reuse);
@@ -667,14 +674,7 @@ grpc::Status RemesherService::AddMetricSources(grpc::ServerContext* ctx,
         unpack_sources(req->sources(), config_.max_sources_per_call);
     LockedSession ls = find();
     SessionState& st = ls.state();
-    if (!st.control_space) {
-      fail(StatusCode::FAILED_PRECONDITION,
-           "the session has no control space: call BuildControlSpace first");
-    }
-    if (st.control_space_stale) {
-      fail(StatusCode::FAILED_PRECONDITION,
-           "the control space is stale after SetParameters: call BuildControlSpace again");
-    }
+    require_control_space(st, /*current=*/true);
     validate_sources(sources, st.control_space->box());
     const ControlSpaceUpdateReport r = st.control_space->update(sources, !req->skip_smoothing());
     ++st.control_space_version;
@@ -717,10 +717,7 @@ grpc::Status RemesherService::QueryMetric(grpc::ServerContext* ctx,
     }
     LockedSession ls = find();
     SessionState& st = ls.state();
-    if (!st.control_space) {
-      fail(StatusCode::FAILED_PRECONDITION,
-           "the session has no control space: call BuildControlSpace first");
-    }
+    require_control_space(st, /*current=*/false);
     std::vector<Metric> m(n);
     st.control_space->metric_at(p, m,
                                 req->interpolation() == v1::INTERPOLATION_MODE_LOG_EUCLIDEAN
@@ -769,14 +766,7 @@ grpc::Status RemesherService::Remesh(grpc::ServerContext* ctx, const v1::RemeshR
     LockedSession ls = find();
     SessionState& st = ls.state();
     if (!st.mesh) fail(StatusCode::FAILED_PRECONDITION, "the session has no mesh: call UploadMesh first");
-    if (!st.control_space) {
-      fail(StatusCode::FAILED_PRECONDITION,
-           "the session has no control space: call BuildControlSpace first");
-    }
-    if (st.control_space_stale) {
-      fail(StatusCode::FAILED_PRECONDITION,
-           "the control space is stale after SetParameters: call BuildControlSpace again");
-    }
+    require_control_space(st, /*current=*/true);
     const auto t0 = std::chrono::steady_clock::now();
     PipelineParameters p = pipeline_parameters(st.parameters, st.mesh->diagonal,
                                                config_.engine_threads);
@@ -876,10 +866,7 @@ grpc::Status RemesherService::ExportControlSpace(grpc::ServerContext* ctx,
     }
     LockedSession ls = find();
     SessionState& st = ls.state();
-    if (!st.control_space) {
-      fail(StatusCode::FAILED_PRECONDITION,
-           "the session has no control space: call BuildControlSpace first");
-    }
+    require_control_space(st, /*current=*/false);
     if (req->format() == v1::CONTROL_SPACE_FORMAT_VTK) {
       send_chunks(ctx, writer, control_space_vtu(*st.control_space), v1::MESH_FORMAT_UNSPECIFIED, rec);
     } else {

@@ -31,6 +31,8 @@ struct RemeshArgs {
   PipelineParameters p;
   std::string server;      // empty: in-process
   std::string token_file;  // service mode only
+  std::string tls_ca, tls_cert, tls_key;
+  double deadline = 600.0;
 };
 
 int run_remesh(RemeshArgs& args) {
@@ -50,6 +52,10 @@ int run_remesh(RemeshArgs& args) {
     job.report = args.report;
     job.server = args.server;
     job.token_file = args.token_file;
+    job.tls_ca = args.tls_ca;
+    job.tls_cert = args.tls_cert;
+    job.tls_key = args.tls_key;
+    job.deadline_seconds = args.deadline;
     job.method = args.method;
     job.reuse = args.reuse;
     job.quiet = args.quiet;
@@ -143,6 +149,15 @@ void register_remesh_command(CLI::App& app, int& exit_code) {
                   "Remesh through the acsmesh service at host:port instead of in-process");
   cmd->add_option("--token-file", args->token_file, "File holding the service's bearer token")
       ->envname("ACSMESH_TOKEN_FILE");
+  cmd->add_option("--tls-ca", args->tls_ca, "CA of the server certificate (PEM): use TLS")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--tls-cert", args->tls_cert, "Client certificate (PEM) for mTLS")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--tls-key", args->tls_key, "Client key (PEM) for mTLS")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--deadline", args->deadline, "Seconds per service call")
+      ->capture_default_str()
+      ->check(CLI::Range(0.001, 1e6));
 #endif
   cmd->callback([args, &exit_code] { exit_code = run_remesh(*args); });
 }

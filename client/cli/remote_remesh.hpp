@@ -12,6 +12,7 @@ namespace acsmesh::cli {
 struct RemoteRemeshJob {
   std::string input, output, report;
   std::string server, token_file;
+  std::string tls_ca, tls_cert, tls_key;  // TLS when tls_ca is set; mTLS with cert and key
   double deadline_seconds = 600.0;
   std::string method = "int", reuse = "0";
   bool quiet = false;

@@ -119,7 +119,7 @@ struct Client::Impl {
       if (first) {
         total = chunk.total_size();
         crc = chunk.crc32();
-        out.reserve(total);
+        out.reserve(std::min<std::uint64_t>(total, std::uint64_t{1} << 28));  // not on trust
         first = false;
       }
       out += chunk.data();
@@ -132,6 +132,22 @@ struct Client::Impl {
       throw RpcError(grpc::StatusCode::DATA_LOSS, "DATA_LOSS",
                      "download size or CRC-32 differs from what the server declared");
     }
+    return out;
+  }
+
+  // A retried download: start(ctx) opens the DataChunk stream; its bytes are checked by collect.
+  template <class Start>
+  std::string download(const std::string& session, Start&& start) {
+    std::string out;
+    retried(session, [&](grpc::ClientContext& c) {
+      auto reader = start(c);
+      try {
+        out = collect(*reader);
+      } catch (const RpcError& e) {
+        return grpc::Status(static_cast<grpc::StatusCode>(e.code()), e.what());
+      }
+      return grpc::Status::OK;
+    });
     return out;
   }
 };
@@ -164,7 +180,8 @@ v1::Session Client::create_session(const v1::SessionParameters& parameters) {
   v1::CreateSessionRequest req;
   *req.mutable_parameters() = parameters;
   v1::Session out;
-  impl_->once("", [&](grpc::ClientContext& c) { return impl_->stub->CreateSession(&c, req, &out); });
+  impl_->once("",
+              [&](grpc::ClientContext& c) { return impl_->stub->CreateSession(&c, req, &out); });
   return out;
 }
 
@@ -172,7 +189,8 @@ v1::Session Client::get_session(const std::string& id) {
   v1::GetSessionRequest req;
   req.set_session_id(id);
   v1::Session out;
-  impl_->retried(id, [&](grpc::ClientContext& c) { return impl_->stub->GetSession(&c, req, &out); });
+  impl_->retried(id,
+                 [&](grpc::ClientContext& c) { return impl_->stub->GetSession(&c, req, &out); });
   return out;
 }
 
@@ -187,7 +205,8 @@ v1::CloseSessionResponse Client::close_session(const std::string& id) {
 v1::ListSessionsResponse Client::list_sessions() {
   v1::ListSessionsRequest req;
   v1::ListSessionsResponse out;
-  impl_->retried("", [&](grpc::ClientContext& c) { return impl_->stub->ListSessions(&c, req, &out); });
+  impl_->retried("",
+                 [&](grpc::ClientContext& c) { return impl_->stub->ListSessions(&c, req, &out); });
   return out;
 }
 
@@ -227,7 +246,8 @@ v1::SetParametersResponse Client::set_parameters(const std::string& id,
   for (const auto& p : paths) req.mutable_update_mask()->add_paths(p);
   v1::SetParametersResponse out;
   // Idempotent: setting the same values twice leaves the same state.
-  impl_->retried(id, [&](grpc::ClientContext& c) { return impl_->stub->SetParameters(&c, req, &out); });
+  impl_->retried(id,
+                 [&](grpc::ClientContext& c) { return impl_->stub->SetParameters(&c, req, &out); });
   return out;
 }
 
@@ -239,7 +259,8 @@ v1::BuildControlSpaceResponse Client::build_control_space(const std::string& id,
   req.set_method(method);
   req.set_reuse(reuse);
   v1::BuildControlSpaceResponse out;
-  impl_->once(id, [&](grpc::ClientContext& c) { return impl_->stub->BuildControlSpace(&c, req, &out); });
+  impl_->once(
+      id, [&](grpc::ClientContext& c) { return impl_->stub->BuildControlSpace(&c, req, &out); });
   return out;
 }
 
@@ -251,7 +272,8 @@ v1::AddMetricSourcesResponse Client::add_metric_sources(const std::string& id,
   *req.mutable_sources() = sources;
   req.set_skip_smoothing(skip_smoothing);
   v1::AddMetricSourcesResponse out;
-  impl_->once(id, [&](grpc::ClientContext& c) { return impl_->stub->AddMetricSources(&c, req, &out); });
+  impl_->once(id,
+              [&](grpc::ClientContext& c) { return impl_->stub->AddMetricSources(&c, req, &out); });
   return out;
 }
 
@@ -270,7 +292,8 @@ v1::QueryMetricResponse Client::query_metric(const std::string& id, std::span<co
     req.mutable_points()->Add(points.begin() + static_cast<std::ptrdiff_t>(3 * begin),
                               points.begin() + static_cast<std::ptrdiff_t>(hi));
     v1::QueryMetricResponse out;
-    impl_->retried(id, [&](grpc::ClientContext& c) { return impl_->stub->QueryMetric(&c, req, &out); });
+    impl_->retried(id,
+                   [&](grpc::ClientContext& c) { return impl_->stub->QueryMetric(&c, req, &out); });
     all.mutable_tensors()->MergeFrom(out.tensors());
     all.mutable_sizes()->MergeFrom(out.sizes());
     all.mutable_directions()->MergeFrom(out.directions());
@@ -280,41 +303,23 @@ v1::QueryMetricResponse Client::query_metric(const std::string& id, std::span<co
   return all;
 }
 
-std::string Client::download_mesh(const std::string& id, v1::MeshKind which,
-                                  v1::MeshFormat format, int draco_position_bits) {
+std::string Client::download_mesh(const std::string& id, v1::MeshKind which, v1::MeshFormat format,
+                                  int draco_position_bits) {
   v1::DownloadMeshRequest req;
   req.set_session_id(id);
   req.set_which(which);
   req.set_format(format);
   req.set_draco_position_bits(draco_position_bits);
-  std::string out;
-  impl_->retried(id, [&](grpc::ClientContext& c) {
-    auto reader = impl_->stub->DownloadMesh(&c, req);
-    try {
-      out = impl_->collect(*reader);
-    } catch (const RpcError& e) {
-      return grpc::Status(static_cast<grpc::StatusCode>(e.code()), e.what());
-    }
-    return grpc::Status::OK;
-  });
-  return out;
+  return impl_->download(
+      id, [&](grpc::ClientContext& c) { return impl_->stub->DownloadMesh(&c, req); });
 }
 
 std::string Client::export_control_space(const std::string& id, v1::ControlSpaceFormat format) {
   v1::ExportControlSpaceRequest req;
   req.set_session_id(id);
   req.set_format(format);
-  std::string out;
-  impl_->retried(id, [&](grpc::ClientContext& c) {
-    auto reader = impl_->stub->ExportControlSpace(&c, req);
-    try {
-      out = impl_->collect(*reader);
-    } catch (const RpcError& e) {
-      return grpc::Status(static_cast<grpc::StatusCode>(e.code()), e.what());
-    }
-    return grpc::Status::OK;
-  });
-  return out;
+  return impl_->download(
+      id, [&](grpc::ClientContext& c) { return impl_->stub->ExportControlSpace(&c, req); });
 }
 
 void Client::remesh(const std::string& id, const v1::RemeshOptions& options,

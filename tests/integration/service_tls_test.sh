@@ -34,6 +34,9 @@ check "TLS: a plaintext client is refused" test $? -ne 0
 check "TLS: a client trusting another CA is refused" test $? -ne 0
 "$bin" remesh "$data/cylinder.obj" -o "$tmp/r.obj" --server "$addr" --quiet 2>/dev/null
 check "TLS: plaintext remesh --server is refused" test $? -ne 0
+"$bin" remesh "$data/cylinder.obj" -o "$tmp/r.obj" --server "$addr" --tls-ca "$tmp/ca.crt" \
+  --quiet 2>"$tmp/e_remesh.txt"
+check "TLS: remesh --server --tls-ca writes the result" test -s "$tmp/r.obj"
 
 start_server --tls-cert "$tmp/server.crt" --tls-key "$tmp/server.key" --client-ca "$tmp/ca.crt"
 tls=(--server "$addr" --tls-ca "$tmp/ca.crt")
@@ -45,4 +48,9 @@ check "mTLS: a client without a certificate is refused" test $? -ne 0
 "$bin" session create "${tls[@]}" --tls-cert "$tmp/stranger.crt" --tls-key "$tmp/stranger.key" \
   --id-only >/dev/null 2>&1
 check "mTLS: a certificate from another CA is refused" test $? -ne 0
+"$bin" remesh "$data/cylinder.obj" -o "$tmp/r2.obj" "${tls[@]}" --tls-cert "$tmp/client.crt" \
+  --tls-key "$tmp/client.key" --quiet 2>"$tmp/e_remesh2.txt"
+check "mTLS: remesh --server with a client certificate writes the result" test -s "$tmp/r2.obj"
+"$bin" remesh "$data/cylinder.obj" -o "$tmp/r3.obj" "${tls[@]}" --quiet 2>/dev/null
+check "mTLS: remesh --server without a client certificate is refused" test ! -s "$tmp/r3.obj"
 finish

@@ -39,6 +39,9 @@ int run_job(const RemoteRemeshJob& job) {
   client::ClientOptions co;
   co.target = job.server;
   co.deadline_seconds = job.deadline_seconds;
+  co.tls_ca = job.tls_ca;
+  co.tls_cert = job.tls_cert;
+  co.tls_key = job.tls_key;
   if (!job.token_file.empty()) {
     std::ifstream in(job.token_file);
     if (!in || !(in >> co.token)) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "acsmesh/control_space.hpp"
+#include "acsmesh/octree_control_space.hpp"
 #include "acsmesh/polygon_soup.hpp"
 #include "acsmesh/polygon_triangulation.hpp"
 #include "acsmesh/prepared_mesh.hpp"
@@ -72,6 +73,17 @@ struct PipelineOutput {
 };
 
 // The control-space stages: metric sources of prepared and the octree built from them.
+struct BuiltControlSpace {
+  std::unique_ptr<OctreeControlSpace> space;
+  SourceStatistics sources;    // what the source stage measured
+  double build_seconds = 0.0;  // the octree build incl. gradation
+};
+
+// The control-space stages with their statistics: the sources of prepared measured with
+// parameters (sizes, γc, γa, β, layers, method and reuse mode) and the octree built from them.
+BuiltControlSpace build_octree_control_space(const PreparedMesh& prepared,
+                                             const PipelineParameters& parameters);
+
 std::unique_ptr<ControlSpace> build_control_space(
     const PreparedMesh& prepared, const PipelineParameters& parameters,
     std::vector<std::pair<std::string, double>>* stage_seconds = nullptr);

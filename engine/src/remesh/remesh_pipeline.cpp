@@ -114,9 +114,8 @@ const char* to_string(PipelineStage stage) {
   return "unknown";
 }
 
-std::unique_ptr<ControlSpace> build_control_space(const PreparedMesh& prepared,
-                                                  const PipelineParameters& p,
-                                                  StageTimes* stage_seconds) {
+BuiltControlSpace build_octree_control_space(const PreparedMesh& prepared,
+                                             const PipelineParameters& p) {
   p.validate();
   const auto limit = thread_limit(p.threads);
   const double d = prepared.diagonal;
@@ -129,22 +128,29 @@ std::unique_ptr<ControlSpace> build_control_space(const PreparedMesh& prepared,
   so.neighbourhood.layers = p.layers;
   so.reuse = p.reuse;
   so.threads = p.threads;
-  auto t0 = Clock::now();
   GeneratedSources generated = generate_mesh_sources(prepared, so);
-  if (stage_seconds) {
-    stage_seconds->emplace_back(to_string(PipelineStage::kSources), seconds_since(t0));
-  }
   ControlSpaceParameters cp;
   cp.h_min = so.sizing.h_min;
   cp.h_max = so.sizing.h_max;
   cp.beta = p.gradation;
-  t0 = Clock::now();
-  auto space = std::make_unique<OctreeControlSpace>(bounding_box(prepared.mesh), cp);
-  space->build(generated.sources, p.method);
+  BuiltControlSpace out;
+  out.sources = generated.stats;
+  const auto t0 = Clock::now();
+  out.space = std::make_unique<OctreeControlSpace>(bounding_box(prepared.mesh), cp);
+  out.space->build(generated.sources, p.method);
+  out.build_seconds = seconds_since(t0);
+  return out;
+}
+
+std::unique_ptr<ControlSpace> build_control_space(const PreparedMesh& prepared,
+                                                  const PipelineParameters& p,
+                                                  StageTimes* stage_seconds) {
+  BuiltControlSpace built = build_octree_control_space(prepared, p);
   if (stage_seconds) {
-    stage_seconds->emplace_back(to_string(PipelineStage::kControlSpace), seconds_since(t0));
+    stage_seconds->emplace_back(to_string(PipelineStage::kSources), built.sources.seconds);
+    stage_seconds->emplace_back(to_string(PipelineStage::kControlSpace), built.build_seconds);
   }
-  return space;
+  return std::move(built.space);
 }
 
 RemeshOutcome remesh_with_control_space(const PreparedMesh& prepared,
