@@ -12,6 +12,14 @@ packages=(
   libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc
   python3-grpcio python3-protobuf python3-numpy openssl
 )
+# Test tools (not needed to build; ACSMESH_SETUP=build skips them, as docker/Dockerfile does):
+# nginx for the loopback affinity test, python3-yaml for the manifest and compose checks, and
+# kubectl for `kubectl kustomize`. Debian's kubernetes-client owns /usr/bin/kubectl, so it is
+# only installed where no kubectl exists (another package's kubectl would conflict with it).
+if [ "${ACSMESH_SETUP:-all}" != "build" ]; then
+  packages+=(nginx-light python3-yaml)
+  if ! command -v kubectl >/dev/null; then packages+=(kubernetes-client); fi
+fi
 
 missing=()
 for p in "${packages[@]}"; do

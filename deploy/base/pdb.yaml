@@ -1,0 +1,10 @@
+# Voluntary disruptions (node drains, upgrades) take one pod at a time.
+apiVersion: policy/v1
+kind: PodDisruptionBudget
+metadata:
+  name: acsmesh-server
+spec:
+  maxUnavailable: 1
+  selector:
+    matchLabels:
+      app.kubernetes.io/name: acsmesh-server
