@@ -323,6 +323,23 @@ std::vector<MetricSource> unpack_sources(const v1::MetricSources& in, std::size_
   return out;
 }
 
+// CreateSession's x-session-id metadata: the id the client proposes, so that a proxy hashing
+// on x-session-id sends the create and every later call of the session to the same replica.
+// Empty when absent; INVALID_ARGUMENT unless 32 lowercase hex digits (the server's own form).
+std::string proposed_session_id(const grpc::ServerContext* ctx) {
+  const auto& md = ctx->client_metadata();
+  auto it = md.find("x-session-id");
+  if (it == md.end()) return {};
+  const std::string id(it->second.data(), it->second.size());
+  const bool hex = id.size() == 32 && id.find_first_not_of("0123456789abcdef") == std::string::npos;
+  if (!hex) {
+    fail(
+        StatusCode::INVALID_ARGUMENT,
+        "x-session-id metadata on CreateSession must be 32 lowercase hex digits (the proposed id)");
+  }
+  return id;
+}
+
 // The caller's session, locked for the rest of the call.
 struct LockedSession {
   std::shared_ptr<Session> session;
@@ -403,7 +420,7 @@ grpc::Status RemesherService::CreateSession(grpc::ServerContext* ctx,
   CallRecord rec;
   return run("CreateSession", ctx, rec, [&](auto&&) {
     validate_parameters(req->parameters());
-    auto s = store_.create(rec.owner, req->parameters());
+    auto s = store_.create(rec.owner, req->parameters(), proposed_session_id(ctx));
     rec.session = s->id;
     std::lock_guard lock(s->mutex);
     fill_session(*s, store_, resp);

@@ -34,7 +34,8 @@ std::size_t memory_estimate(const PreparedMesh& m) {
 }
 
 std::shared_ptr<Session> SessionStore::create(const std::string& owner,
-                                              const v1::SessionParameters& p) {
+                                              const v1::SessionParameters& p,
+                                              const std::string& id) {
   auto s = std::make_shared<Session>();
   s->owner = owner;
   s->created = Clock::now();
@@ -47,9 +48,14 @@ std::shared_ptr<Session> SessionStore::create(const std::string& owner,
                                    "close one or retry later",
                                    limits_.max_sessions));
   }
-  do {
-    s->id = new_session_id();
-  } while (sessions_.count(s->id) != 0);
+  if (!id.empty()) {
+    if (sessions_.count(id) != 0) {
+      throw ServiceError(grpc::StatusCode::ALREADY_EXISTS,
+                         fmt::format("session '{}' already exists; propose another id", id));
+    }
+    s->id = id;
+  }
+  while (s->id.empty() || sessions_.count(s->id) != 0) s->id = new_session_id();
   sessions_[s->id] = s;
   return s;
 }

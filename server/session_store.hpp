@@ -59,8 +59,11 @@ class SessionStore {
  public:
   explicit SessionStore(SessionLimits limits) : limits_(limits) {}
 
-  // A new empty session of owner; ServiceError RESOURCE_EXHAUSTED at the session cap.
-  std::shared_ptr<Session> create(const std::string& owner, const v1::SessionParameters& p);
+  // A new empty session of owner; ServiceError RESOURCE_EXHAUSTED at the session cap. A
+  // non-empty id (the client's proposal, so hash-routing proxies send its calls here) is used
+  // as is; ServiceError ALREADY_EXISTS if it is taken.
+  std::shared_ptr<Session> create(const std::string& owner, const v1::SessionParameters& p,
+                                  const std::string& id = {});
   // The session if it exists, is not expired and belongs to owner; else nullptr.
   std::shared_ptr<Session> find(const std::string& id, const std::string& owner);
   // Removes a session of owner; returns the bytes it held, or nullopt if there is none.
