@@ -89,6 +89,10 @@ struct Client::Impl {
       prepare(ctx, session);
       grpc::Status s = call(ctx);
       if (s.ok()) return;
+      if (s.error_code() == grpc::StatusCode::NOT_FOUND) {
+        check(again_if_not_found(session, s, call));
+        return;
+      }
       if (s.error_code() != grpc::StatusCode::UNAVAILABLE || attempt >= options.max_attempts) {
         check(s);
       }
@@ -102,7 +106,34 @@ struct Client::Impl {
   void once(const std::string& session, F&& call) {
     grpc::ClientContext ctx;
     prepare(ctx, session);
-    check(call(ctx));
+    check(again_if_not_found(session, call(ctx), call));
+  }
+
+  // One more try of a session call that got NOT_FOUND: behind a hash-routing proxy, after a
+  // failover the session's new replica loads it from the shared state directory. NOT_FOUND
+  // means the call did nothing, so repeating it is safe even for non-idempotent calls.
+  template <class F>
+  grpc::Status again_if_not_found(const std::string& session, grpc::Status s, F& call) {
+    if (s.error_code() != grpc::StatusCode::NOT_FOUND || session.empty() ||
+        !options.retry_not_found) {
+      return s;
+    }
+    std::this_thread::sleep_for(std::chrono::duration<double>(options.initial_backoff_seconds));
+    grpc::ClientContext ctx;
+    prepare(ctx, session);
+    return call(ctx);
+  }
+
+  // A fresh session id (32 lowercase hex digits, as the server makes them) for CreateSession's
+  // x-session-id, so that a proxy hashing on it routes the create like the session's later calls.
+  std::string new_session_id() {
+    static constexpr char kHex[] = "0123456789abcdef";
+    std::random_device rd;
+    std::uniform_int_distribution<int> digit(0, 15);
+    std::mt19937_64 gen((std::uint64_t{rd()} << 32) ^ rd() ^ jitter());
+    std::string id(32, '0');
+    for (char& c : id) c = kHex[digit(gen)];
+    return id;
   }
 
   // Reads a DataChunk stream and checks offsets, size and CRC-32.
@@ -164,7 +195,8 @@ v1::Session Client::create_session(const v1::SessionParameters& parameters) {
   v1::CreateSessionRequest req;
   *req.mutable_parameters() = parameters;
   v1::Session out;
-  impl_->once("", [&](grpc::ClientContext& c) { return impl_->stub->CreateSession(&c, req, &out); });
+  impl_->once(impl_->new_session_id(),
+              [&](grpc::ClientContext& c) { return impl_->stub->CreateSession(&c, req, &out); });
   return out;
 }
 

@@ -2,7 +2,9 @@
 // acsmesh::client::Client: the C++ client of the acsmesh.v1.Remesher service. It hides gRPC
 // (only the protobuf messages of the contract appear here): it chunks uploads (≤ 1 MiB) with a
 // CRC-32, checks downloads, sets a deadline and the x-session-id / authorization metadata on
-// every call, and retries idempotent calls on UNAVAILABLE with exponential backoff.
+// every call (CreateSession proposes the new session's id in it, for hash-routing proxies),
+// retries idempotent calls on UNAVAILABLE with exponential backoff and session calls once on
+// NOT_FOUND.
 
 #include <cstdint>
 #include <functional>
@@ -27,6 +29,9 @@ struct ClientOptions {
   double deadline_seconds = 120.0;          // per call (per attempt)
   int max_attempts = 4;                     // idempotent calls: tries on UNAVAILABLE
   double initial_backoff_seconds = 0.1;     // doubled per retry, with jitter
+  // Session calls: one more try on NOT_FOUND (after a proxy failover the new replica loads the
+  // session from the shared state directory; docs/deployment.md).
+  bool retry_not_found = true;
 };
 
 // A call's failure: the gRPC status code (numeric and name) and the server's message.

@@ -3,6 +3,8 @@
 The protocol modules (acsmesh.v1.remesher_pb2, *_pb2_grpc) are generated from proto/ at build
 time into build/python; put that folder and client/python on PYTHONPATH.
 """
+import secrets
+import time
 import zlib
 
 import grpc
@@ -14,13 +16,33 @@ CHUNK = 64 * 1024  # bytes per upload message (the server allows up to 1 MiB)
 
 
 class Client:
-    """One channel to a server; every session call sends x-session-id and the bearer token."""
+    """One channel to a server; every session call sends x-session-id and the bearer token.
 
-    def __init__(self, target, token=None, deadline=120.0):
+    CreateSession proposes the new id in x-session-id so that a proxy hashing on it (nginx
+    `hash $http_x_session_id consistent`, Envoy ring hash) routes the create like the session's
+    later calls. Session calls that get NOT_FOUND are tried once more after retry_delay seconds:
+    after a failover the session's new replica loads it from the shared state directory
+    (docs/deployment.md). NOT_FOUND means the call did nothing, so repeating it is safe.
+    """
+
+    def __init__(self, target, token=None, deadline=120.0, retry_not_found=True,
+                 retry_delay=0.1):
         self.channel = grpc.insecure_channel(target)
         self.stub = pb_grpc.RemesherStub(self.channel)
         self.token = token
         self.deadline = deadline
+        self.retry_not_found = retry_not_found
+        self.retry_delay = retry_delay
+
+    def _again_if_not_found(self, session_id, attempt):
+        """attempt() once, and once more if it fails with NOT_FOUND."""
+        try:
+            return attempt()
+        except grpc.RpcError as e:
+            if not self.retry_not_found or e.code() != grpc.StatusCode.NOT_FOUND:
+                raise
+        time.sleep(self.retry_delay)
+        return attempt()
 
     def _md(self, session_id=None):
         md = []
@@ -33,7 +55,13 @@ class Client:
     def create_session(self, **parameters):
         """Creates a session; keyword arguments are SessionParameters fields."""
         req = pb.CreateSessionRequest(parameters=pb.SessionParameters(**parameters))
-        return self.stub.CreateSession(req, metadata=self._md(), timeout=self.deadline)
+        return self.stub.CreateSession(req, metadata=self._md(secrets.token_hex(16)),
+                                       timeout=self.deadline)
+
+    def get_session(self, session_id):
+        req = pb.GetSessionRequest(session_id=session_id)
+        return self._again_if_not_found(session_id, lambda: self.stub.GetSession(
+            req, metadata=self._md(session_id), timeout=self.deadline))
 
     def upload(self, session_id, data, fmt=pb.MESH_FORMAT_UNSPECIFIED, chunk=CHUNK):
         """Uploads mesh bytes in chunks with their CRC-32; returns the mesh summary reply."""
@@ -43,37 +71,46 @@ class Client:
             for i in range(0, len(data), chunk):
                 yield pb.UploadMeshRequest(header=header if i == 0 else None,
                                            data=data[i:i + chunk])
-        return self.stub.UploadMesh(messages(), metadata=self._md(session_id),
-                                    timeout=self.deadline)
+        return self._again_if_not_found(session_id, lambda: self.stub.UploadMesh(
+            messages(), metadata=self._md(session_id), timeout=self.deadline))
 
     def build_control_space(self, session_id, method=pb.BUILD_METHOD_UNSPECIFIED):
         req = pb.BuildControlSpaceRequest(session_id=session_id, method=method)
-        return self.stub.BuildControlSpace(req, metadata=self._md(session_id),
-                                           timeout=self.deadline)
+        return self._again_if_not_found(session_id, lambda: self.stub.BuildControlSpace(
+            req, metadata=self._md(session_id), timeout=self.deadline))
 
     def add_sources(self, session_id, points, tensors=None, sizes=None, directions=None):
         """points: flat x,y,z list; tensors: 6 per point (T upper triangle) or sizes+directions."""
         src = pb.MetricSources(points=points, tensors=tensors or [], sizes=sizes or [],
                                directions=directions or [])
         req = pb.AddMetricSourcesRequest(session_id=session_id, sources=src)
-        return self.stub.AddMetricSources(req, metadata=self._md(session_id),
-                                          timeout=self.deadline)
+        return self._again_if_not_found(session_id, lambda: self.stub.AddMetricSources(
+            req, metadata=self._md(session_id), timeout=self.deadline))
 
     def query(self, session_id, points, frames=False):
         req = pb.QueryMetricRequest(session_id=session_id, points=points, include_frames=frames)
-        return self.stub.QueryMetric(req, metadata=self._md(session_id), timeout=self.deadline)
+        return self._again_if_not_found(session_id, lambda: self.stub.QueryMetric(
+            req, metadata=self._md(session_id), timeout=self.deadline))
 
     def remesh(self, session_id, **options):
         """Yields RemeshEvents (progress, mesh chunks, quality report)."""
         req = pb.RemeshRequest(session_id=session_id, options=pb.RemeshOptions(**options))
-        return self.stub.Remesh(req, metadata=self._md(session_id), timeout=self.deadline)
+
+        def events():  # NOT_FOUND comes before any event, so the retry repeats nothing
+            stream = self.stub.Remesh(req, metadata=self._md(session_id), timeout=self.deadline)
+            return stream, next(stream, None)
+        stream, first = self._again_if_not_found(session_id, events)
+        if first is not None:
+            yield first
+            yield from stream
 
     def download(self, session_id, which=pb.MESH_KIND_INPUT, fmt=pb.MESH_FORMAT_DRACO):
         """The mesh bytes, size and CRC-32 checked."""
         req = pb.DownloadMeshRequest(session_id=session_id, which=which, format=fmt)
         data, total, crc = b"", 0, 0
-        for c in self.stub.DownloadMesh(req, metadata=self._md(session_id),
-                                        timeout=self.deadline):
+        chunks = self._again_if_not_found(session_id, lambda: list(self.stub.DownloadMesh(
+            req, metadata=self._md(session_id), timeout=self.deadline)))
+        for c in chunks:
             if c.offset == 0:
                 total, crc = c.total_size, c.crc32
             data += c.data
@@ -83,4 +120,5 @@ class Client:
 
     def close_session(self, session_id):
         req = pb.CloseSessionRequest(session_id=session_id)
-        return self.stub.CloseSession(req, metadata=self._md(session_id), timeout=self.deadline)
+        return self._again_if_not_found(session_id, lambda: self.stub.CloseSession(
+            req, metadata=self._md(session_id), timeout=self.deadline))
