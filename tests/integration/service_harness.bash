@@ -1,6 +1,7 @@
 # Shared by the service_*_test.sh scripts, after harness.bash: start_server [FLAGS...] starts
 # the real acsmesh-server (next to the acsmesh binary) on a free loopback port and sets
 # server_pid and addr; the EXIT trap always stops every server started and removes tmp.
+# The server's stderr (its call log) goes to $server_log if set, else to $tmp/server.log.
 server_bin=$(dirname "$bin")/acsmesh-server
 server_pids=()
 stop_servers() {
@@ -13,7 +14,7 @@ start_server() {
   local port_file
   port_file=$(mktemp -u "$tmp/port.XXXXXX")
   "$server_bin" --listen 127.0.0.1:0 --port-file "$port_file" --drain-delay 0 --grace-period 5 \
-    --engine-threads 1 "$@" 2>>"$tmp/server.log" &
+    --engine-threads 1 "$@" 2>>"${server_log:-$tmp/server.log}" &
   server_pid=$!
   server_pids+=("$server_pid")
   for _ in $(seq 300); do
@@ -22,7 +23,7 @@ start_server() {
     sleep 0.1
   done
   if [ ! -s "$port_file" ]; then
-    echo "FAIL: acsmesh-server did not start"; cat "$tmp/server.log"; exit 1
+    echo "FAIL: acsmesh-server did not start"; cat "${server_log:-$tmp/server.log}"; exit 1
   fi
   addr=127.0.0.1:$(cat "$port_file")
 }
