@@ -122,17 +122,30 @@ check "the Python client gets NOT_FOUND" test $? -eq 0
 b=$(backend_of "$gone_py")
 check "the Python client tried it twice, on one replica" test -n "$b" -a "$(calls_on "${b%% *}" "$gone_py")" -eq 2
 
-# A proposed id that is not the server's form is refused, naming the metadata.
-"$py" -c "
+# The proposed id is the session's id; proposing it again is ALREADY_EXISTS; an id not of the
+# server's form is refused, naming the metadata.
+"$py" - "$proxy" >"$tmp/propose.txt" 2>&1 <<'PY'
 import sys, grpc, acsmesh_client
 from acsmesh_client import pb
 c = acsmesh_client.Client(sys.argv[1])
-try:
-    c.stub.CreateSession(pb.CreateSessionRequest(), metadata=[('x-session-id', 'NOT-HEX')], timeout=10)
-except grpc.RpcError as e:
-    sys.exit(0 if e.code() == grpc.StatusCode.INVALID_ARGUMENT and 'x-session-id' in e.details() else 1)
-sys.exit(1)" "$proxy"
-check "a malformed proposed session id is INVALID_ARGUMENT" test $? -eq 0
+def create(i):
+    try:
+        return c.stub.CreateSession(pb.CreateSessionRequest(), metadata=[("x-session-id", i)],
+                                    timeout=10).id
+    except grpc.RpcError as e:
+        return e.code().name + ": " + e.details()
+i = "00112233445566778899aabbccddeeff"
+assert create(i) == i
+again = create(i)
+assert again.startswith("ALREADY_EXISTS"), again
+bad = create("NOT-HEX")
+assert bad.startswith("INVALID_ARGUMENT") and "x-session-id" in bad, bad
+c.close_session(i)
+print("proposals ok")
+PY
+cat "$tmp/propose.txt"
+check "proposed ids: used, ALREADY_EXISTS when taken, INVALID_ARGUMENT when malformed" \
+  grep -q "proposals ok" "$tmp/propose.txt"
 
 # Failover cases (need --state-dir, added after merging): set backend_flags=(--state-dir
 # "$tmp/state") before the start_backend lines above, then e.g. create a session, find its
