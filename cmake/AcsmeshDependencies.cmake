@@ -18,4 +18,5 @@ if(ACSMESH_BUILD_SERVER)
   find_package(gRPC CONFIG REQUIRED)
   find_package(spdlog CONFIG REQUIRED)
   find_package(ZLIB REQUIRED)                 # crc32() of the wire's byte streams
+  find_package(OpenSSL REQUIRED)              # SHA-256 of checkpointed owners' tokens
 endif()

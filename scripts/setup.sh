@@ -10,7 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtbb-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libpng-dev
   libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc
-  python3-grpcio python3-protobuf python3-numpy openssl
+  python3-grpcio python3-protobuf python3-numpy openssl libssl-dev
 )
 
 missing=()

@@ -21,6 +21,7 @@
 #include "acsmesh/input_error.hpp"
 #include "call_log.hpp"
 #include "remesher_service.hpp"
+#include "session_checkpoint.hpp"
 
 namespace {
 
@@ -63,7 +64,21 @@ int serve(const ServerConfig& config) {
   if (!config.tokens_file.empty()) tokens = TokenTable::load(config.tokens_file);
   SessionStore store(SessionLimits{config.max_sessions, config.memory_budget,
                                    std::chrono::seconds(config.session_ttl_seconds)});
-  RemesherService service(config, store, tokens);
+  // With --state-dir every session is checkpointed and the ones found there come back.
+  std::unique_ptr<SessionCheckpoints> checkpoints;
+  if (!config.state_dir.empty()) {
+    checkpoints = std::make_unique<SessionCheckpoints>(config, tokens);
+    const auto t0 = std::chrono::steady_clock::now();
+    const RestoreReport r = checkpoints->restore_all(store);
+    log_event("restore", fmt::format("{}: {} sessions restored, {} expired removed, {} skipped, "
+                                     "{} left on disk ({} ms)",
+                                     config.state_dir, r.restored, r.expired, r.skipped,
+                                     r.left_on_disk,
+                                     std::chrono::duration_cast<std::chrono::milliseconds>(
+                                         std::chrono::steady_clock::now() - t0)
+                                         .count()));
+  }
+  RemesherService service(config, store, tokens, checkpoints.get());
 
   // Block the stop signals in every thread; this one waits for them with sigwait.
   sigset_t stop_signals;
@@ -108,9 +123,16 @@ int serve(const ServerConfig& config) {
   bool stopping = false;
   std::thread reaper([&] {
     std::unique_lock lock(reaper_mutex);
-    while (!reaper_cv.wait_for(lock, std::chrono::seconds(1), [&] { return stopping; })) {
+    for (int tick = 1; !reaper_cv.wait_for(lock, std::chrono::seconds(1), [&] { return stopping; });
+         ++tick) {
       if (std::size_t n = store.expire_idle(Clock::now()); n > 0) {
         log_event("expired", fmt::format("{} idle sessions", n));
+      }
+      // Idle sessions of every replica sharing the state directory, every 5 s.
+      if (checkpoints && tick % 5 == 0) {
+        if (std::size_t n = checkpoints->sweep(Clock::now()); n > 0) {
+          log_event("expired", fmt::format("{} idle sessions removed from {}", n, config.state_dir));
+        }
       }
     }
   });
@@ -131,7 +153,8 @@ int serve(const ServerConfig& config) {
   }
   reaper_cv.notify_all();
   reaper.join();
-  log_event("stopped", fmt::format("{} sessions dropped", store.session_count()));
+  log_event("stopped", fmt::format("{} sessions {}", store.session_count(),
+                                   checkpoints ? "kept in " + config.state_dir : "dropped"));
   return 0;
 }
 
@@ -196,6 +219,10 @@ int main(int argc, char** argv) {
                  "Seconds running calls get to finish before they are cancelled")
       ->envname("ACSMESH_GRACE_PERIOD")
       ->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--state-dir", c.state_dir,
+                 "Checkpoint every session to this directory and restore them on start; may be "
+                 "shared by replicas (docs/checkpoints.md); empty = memory only")
+      ->envname("ACSMESH_STATE_DIR");
   bool no_reflection = false;
   app.add_flag("--no-reflection", no_reflection, "Do not offer server reflection")
       ->envname("ACSMESH_NO_REFLECTION");

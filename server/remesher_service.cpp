@@ -16,6 +16,7 @@
 #include "acsmesh/remesh_pipeline.hpp"
 #include "acsmesh/source_generation.hpp"
 #include "service_error.hpp"
+#include "session_checkpoint.hpp"
 
 namespace acsmesh::server {
 
@@ -181,12 +182,7 @@ void fill_summary(const MeshSummary& m, v1::MeshSummary* out) {
   out->set_json(to_json(m, -1));
 }
 
-std::size_t session_memory(const SessionState& st) {
-  std::size_t bytes = st.mesh ? memory_estimate(*st.mesh) : 0;
-  if (st.control_space) bytes += st.control_space->stats().bytes;
-  if (st.result) bytes += st.result->points.size() * 24 + st.result->corners.size() * 8;
-  return bytes;
-}
+std::size_t session_memory(const SessionState& st) { return memory_estimate(st); }
 
 // Streams bytes as DataChunks of at most kMaxChunkBytes; the first carries size and CRC-32.
 void send_chunks(grpc::ServerContext* ctx, grpc::ServerWriter<v1::DataChunk>* writer,
@@ -327,14 +323,21 @@ std::vector<MetricSource> unpack_sources(const v1::MetricSources& in, std::size_
 struct LockedSession {
   std::shared_ptr<Session> session;
   std::unique_lock<std::mutex> lock;
+  CheckpointLease lease;  // with --state-dir: released before the session's mutex
+  SessionCheckpoints* checkpoints = nullptr;
   SessionState& state() { return session->state; }
+  // With --state-dir, makes the call's change durable before it returns OK.
+  void commit() {
+    if (checkpoints) checkpoints->save(*session);
+  }
 };
 
 }  // namespace
 
 RemesherService::RemesherService(const ServerConfig& config, SessionStore& store,
-                                 std::optional<TokenTable> tokens)
-    : config_(config), store_(store), tokens_(std::move(tokens)) {}
+                                 std::optional<TokenTable> tokens,
+                                 SessionCheckpoints* checkpoints)
+    : config_(config), store_(store), tokens_(std::move(tokens)), checkpoints_(checkpoints) {}
 
 std::string RemesherService::authenticate(const grpc::ServerContext* ctx) const {
   if (!tokens_) return "";  // authentication off: one anonymous owner
@@ -369,7 +372,9 @@ grpc::Status RemesherService::run(const char* method, grpc::ServerContext* ctx, 
     }
     auto find = [&]() {
       if (rec.session.empty()) fail(StatusCode::INVALID_ARGUMENT, "session_id is empty");
-      LockedSession ls{store_.find(rec.session, rec.owner), {}};
+      LockedSession ls;
+      ls.session = store_.find(rec.session, rec.owner);
+      if (!ls.session && checkpoints_) ls.session = checkpoints_->load(store_, rec.session, rec.owner);
       if (ls.session) {
         ls.lock = std::unique_lock(ls.session->mutex);
         if (ls.session->closed) ls.session.reset();
@@ -379,6 +384,10 @@ grpc::Status RemesherService::run(const char* method, grpc::ServerContext* ctx, 
              fmt::format("session '{}' not found (unknown, expired, closed or another token's); "
                          "create a new session and upload the mesh again",
                          rec.session));
+      }
+      if (checkpoints_) {
+        ls.lease = checkpoints_->begin_call(store_, *ls.session, ctx);
+        ls.checkpoints = checkpoints_;
       }
       ls.session->last_used_ms = to_ms(Clock::now());
       return ls;
@@ -406,6 +415,14 @@ grpc::Status RemesherService::CreateSession(grpc::ServerContext* ctx,
     auto s = store_.create(rec.owner, req->parameters());
     rec.session = s->id;
     std::lock_guard lock(s->mutex);
+    if (checkpoints_) {
+      try {
+        checkpoints_->create(*s, ctx);
+      } catch (...) {
+        store_.discard(*s);
+        throw;
+      }
+    }
     fill_session(*s, store_, resp);
     return grpc::Status::OK;
   });
@@ -429,6 +446,9 @@ grpc::Status RemesherService::CloseSession(grpc::ServerContext* ctx,
   rec.session = req->session_id();
   return run("CloseSession", ctx, rec, [&](auto&&) {
     auto freed = store_.close(req->session_id(), rec.owner);
+    if (checkpoints_ && checkpoints_->remove(req->session_id(), rec.owner, freed.has_value())) {
+      freed = freed.value_or(0);
+    }
     if (!freed) {
       fail(StatusCode::NOT_FOUND,
            fmt::format("session '{}' not found (unknown, expired, closed or another token's)",
@@ -532,6 +552,7 @@ grpc::Status RemesherService::UploadMesh(grpc::ServerContext* ctx,
       limits.max_vertices = config_.max_mesh_faces;
       limits.max_bytes = config_.max_upload_bytes;
       PolygonSoup soup = read_mesh_bytes(bytes, *format, source, limits);
+      if (checkpoints_) checkpoints_->stage_mesh(s, bytes, *format);
       std::string().swap(bytes);
       check_not_cancelled(ctx, "decoding");
       PreparedMesh prepared = prepare_mesh(std::move(soup));
@@ -545,6 +566,7 @@ grpc::Status RemesherService::UploadMesh(grpc::ServerContext* ctx,
       next.result_version = ls.state().result_version;
       store_.charge(s, session_memory(next));
       ls.state() = std::move(next);
+      ls.commit();
       fill_summary(summary, resp->mutable_summary());
       resp->set_mesh_version(ls.state().mesh_version);
       resp->set_received_bytes(rec.bytes_in);
@@ -595,6 +617,7 @@ grpc::Status RemesherService::SetParameters(grpc::ServerContext* ctx,
     if (changed && st.control_space) st.control_space_stale = true;
     if (st.control_space_stale) resp->add_stale("control_space");
     if (changed && st.result) resp->add_stale("result");
+    ls.commit();
     fill_session(*ls.session, store_, resp->mutable_session());
     return grpc::Status::OK;
   });
@@ -637,6 +660,7 @@ grpc::Status RemesherService::BuildControlSpace(grpc::ServerContext* ctx,
     }
     st.control_space_stale = false;
     ++st.control_space_version;
+    ls.commit();
     v1::ControlSpaceStatistics* out = resp->mutable_statistics();
     out->set_face_sources(g.stats.face_sources);
     out->set_contour_sources(g.stats.contour_sources);
@@ -679,6 +703,7 @@ grpc::Status RemesherService::AddMetricSources(grpc::ServerContext* ctx,
     const ControlSpaceUpdateReport r = st.control_space->update(sources, !req->skip_smoothing());
     ++st.control_space_version;
     store_.charge(*ls.session, session_memory(st));
+    ls.commit();
     resp->set_sources_added(r.sources);
     resp->set_nodes_changed(r.nodes_changed);
     resp->set_nodes_touched(r.nodes_touched);
@@ -821,6 +846,7 @@ grpc::Status RemesherService::Remesh(grpc::ServerContext* ctx, const v1::RemeshR
       throw;
     }
     ++st.result_version;
+    ls.commit();
     send_remesh_chunks(ctx, writer, bytes, wire_format(format), rec);
     v1::RemeshEvent last;
     v1::QualityReport* q = last.mutable_report();

@@ -13,10 +13,12 @@
 
 namespace acsmesh::server {
 
+class SessionCheckpoints;
+
 class RemesherService final : public v1::Remesher::Service {
  public:
   RemesherService(const ServerConfig& config, SessionStore& store,
-                  std::optional<TokenTable> tokens);
+                  std::optional<TokenTable> tokens, SessionCheckpoints* checkpoints = nullptr);
 
   // Once set, every new call gets UNAVAILABLE (the server is shutting down).
   void set_draining() { draining_ = true; }
@@ -57,6 +59,7 @@ class RemesherService final : public v1::Remesher::Service {
   const ServerConfig& config_;
   SessionStore& store_;
   std::optional<TokenTable> tokens_;
+  SessionCheckpoints* checkpoints_;  // null without --state-dir
   std::atomic<bool> draining_{false};
 };
 

@@ -27,6 +27,7 @@ struct ServerConfig {
   double drain_delay_seconds = 1.0;
   double grace_seconds = 10.0;
   bool reflection = true;
+  std::string state_dir;  // empty = sessions live in memory only (docs/checkpoints.md)
 };
 
 // Largest data field of one stream message (the protocol's chunk cap).

@@ -33,6 +33,26 @@ std::size_t memory_estimate(const PreparedMesh& m) {
          m.mesh.n_faces() * 40 + m.vertex_origin.size() * 4;
 }
 
+std::size_t memory_estimate(const SessionState& st) {
+  std::size_t bytes = st.mesh ? memory_estimate(*st.mesh) : 0;
+  if (st.control_space) bytes += st.control_space->stats().bytes;
+  if (st.result) bytes += st.result->points.size() * 24 + st.result->corners.size() * 8;
+  return bytes;
+}
+
+std::shared_ptr<Session> SessionStore::adopt(std::shared_ptr<Session> s) {
+  std::lock_guard lock(mutex_);
+  if (auto it = sessions_.find(s->id); it != sessions_.end()) return it->second;
+  if (sessions_.size() >= limits_.max_sessions) {
+    throw ServiceError(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                       fmt::format("the server holds its maximum of {} sessions (--max-sessions); "
+                                   "session '{}' stays in the state directory",
+                                   limits_.max_sessions, s->id));
+  }
+  sessions_[s->id] = s;
+  return s;
+}
+
 std::shared_ptr<Session> SessionStore::create(const std::string& owner,
                                               const v1::SessionParameters& p) {
   auto s = std::make_shared<Session>();
@@ -80,6 +100,19 @@ std::optional<std::size_t> SessionStore::close(const std::string& id, const std:
   in_use_ -= bytes;
   s->state = SessionState{};
   return bytes;
+}
+
+void SessionStore::discard(Session& s) {
+  {
+    std::lock_guard lock(mutex_);
+    if (auto it = sessions_.find(s.id); it != sessions_.end() && it->second.get() == &s) {
+      sessions_.erase(it);
+    }
+  }
+  s.closed = true;
+  std::lock_guard charge_lock(charge_mutex_);
+  in_use_ -= s.memory_bytes.exchange(0);
+  s.state = SessionState{};
 }
 
 std::vector<std::shared_ptr<Session>> SessionStore::list(const std::string& owner) {

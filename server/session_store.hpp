@@ -25,6 +25,8 @@ namespace acsmesh::server {
 
 using Clock = std::chrono::system_clock;
 
+struct CheckpointRecord;  // what the state directory holds of a session (session_checkpoint.hpp)
+
 // What a session holds; guarded by Session::mutex.
 struct SessionState {
   v1::SessionParameters parameters;
@@ -47,6 +49,7 @@ struct Session {
   std::atomic<std::int64_t> last_used_ms{0};  // ms since epoch
   std::atomic<std::size_t> memory_bytes{0};   // accounted against the budget
   bool closed = false;                        // under mutex: set when removed from the store
+  std::shared_ptr<CheckpointRecord> checkpoint;  // under mutex; null without --state-dir
 };
 
 struct SessionLimits {
@@ -61,10 +64,16 @@ class SessionStore {
 
   // A new empty session of owner; ServiceError RESOURCE_EXHAUSTED at the session cap.
   std::shared_ptr<Session> create(const std::string& owner, const v1::SessionParameters& p);
+  // Inserts a session restored from a checkpoint (id, owner and created set); returns the one
+  // already held under that id if there is one. ServiceError RESOURCE_EXHAUSTED at the cap.
+  std::shared_ptr<Session> adopt(std::shared_ptr<Session> s);
   // The session if it exists, is not expired and belongs to owner; else nullptr.
   std::shared_ptr<Session> find(const std::string& id, const std::string& owner);
   // Removes a session of owner; returns the bytes it held, or nullopt if there is none.
   std::optional<std::size_t> close(const std::string& id, const std::string& owner);
+  // Drops s (whose mutex the caller holds) when the store holds it: its checkpoint is gone or
+  // unreadable. Frees what it held; later calls get NOT_FOUND or load it again.
+  void discard(Session& s);
   // The owner's sessions, oldest first.
   std::vector<std::shared_ptr<Session>> list(const std::string& owner);
 
@@ -92,5 +101,7 @@ std::int64_t to_ms(Clock::time_point t);
 
 // Approximate bytes a prepared mesh holds (OpenMesh connectivity, points, flags).
 std::size_t memory_estimate(const PreparedMesh& m);
+// Approximate bytes a session's state holds (mesh, control space, result).
+std::size_t memory_estimate(const SessionState& st);
 
 }  // namespace acsmesh::server

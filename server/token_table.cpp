@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "acsmesh/input_error.hpp"
+#include "sha256.hpp"
 
 namespace acsmesh::server {
 
@@ -42,6 +43,7 @@ TokenTable TokenTable::load(const std::filesystem::path& path) {
         throw InputError(InputError::Kind::kInvalidParameter, source, where, "duplicate token");
       }
     }
+    e.digest = sha256_hex(e.token);
     table.entries_.push_back(std::move(e));
   }
   if (table.entries_.empty()) {
@@ -58,6 +60,13 @@ std::optional<std::string> TokenTable::owner_of(std::string_view token) const {
   }
   if (found == nullptr) return std::nullopt;
   return found->owner;
+}
+
+std::optional<std::string> TokenTable::owner_of_digest(std::string_view digest) const {
+  for (const Entry& e : entries_) {
+    if (e.digest == digest) return e.owner;  // a digest is no secret: plain compare
+  }
+  return std::nullopt;
 }
 
 }  // namespace acsmesh::server

@@ -21,11 +21,14 @@ class TokenTable {
   std::size_t size() const { return entries_.size(); }
   // Owner of a presented token, or nullopt.
   std::optional<std::string> owner_of(std::string_view token) const;
+  // Owner of the token whose SHA-256 (hex) is digest, or nullopt (checkpointed owners).
+  std::optional<std::string> owner_of_digest(std::string_view digest) const;
 
  private:
   struct Entry {
     std::string token;
     std::string owner;
+    std::string digest;  // sha256_hex(token)
   };
   std::vector<Entry> entries_;
 };

@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# Two real acsmesh-server processes sharing one --state-dir (docs/checkpoints.md): a session
+# made on A is found by B after A is killed (-9), with the same control space (QueryMetric
+# results equal) and the same Remesh result; only its owner's token finds it; a change on one
+# replica is seen by the other; the session's lock keeps a call out while another holds it;
+# a close on one replica is a NOT_FOUND on the other.
+# Usage: service_checkpoint_replicas_test.sh ACSMESH_BINARY TEST_DATA_DIR
+source "$(dirname "$0")/harness.bash" "$@"
+source "$(dirname "$0")/service_harness.bash"
+root=$(cd "$(dirname "$0")/../.." && pwd)
+export PYTHONPATH="$(dirname "$bin")/../python:$root/client/python"
+printf 'aaaaaaaaaaaaaaaaaaaaaaaa alice\nbbbbbbbbbbbbbbbbbbbbbbbb bob\n' >"$tmp/tokens"
+alice=aaaaaaaaaaaaaaaaaaaaaaaa
+bob=bbbbbbbbbbbbbbbbbbbbbbbb
+drive() {  # drive ADDR TOKEN CMD ARG [DEADLINE]
+  "$py" "$root/tests/integration/checkpoint_client.py" "$@"
+}
+same() { "$py" -c "import json,sys; sys.exit(0 if json.load(open(sys.argv[1])) == json.load(open(sys.argv[2])) else 1)" "$1" "$2"; }
+field() { json "$1" "j.get('$2')"; }
+state=$tmp/state
+
+start_server --state-dir "$state" --tokens-file "$tmp/tokens"
+a=$addr a_pid=$server_pid
+start_server --state-dir "$state" --tokens-file "$tmp/tokens"
+b=$addr
+
+s=$(drive "$a" $alice setup "$data/fandisk.off")
+check "session created on A" grep -qxE '[0-9a-f]{32}' <<<"$s"
+drive "$a" $alice snapshot "$s" >"$tmp/on_a.json"
+check "the token is not in the state directory" test -z "$(grep -rl $alice "$state")"
+kill -KILL "$a_pid"
+wait "$a_pid" 2>/dev/null
+
+drive "$b" $alice snapshot "$s" >"$tmp/on_b.json"
+check "B finds A's session: same versions, metric, control space, result" same "$tmp/on_a.json" "$tmp/on_b.json"
+check "B loaded it from the directory" grep -q "loaded session $s" "$tmp/server.log"
+drive "$b" $alice remesh "$s" >"$tmp/r_b.json"
+check "remesh on B gives A's result" test "$(field "$tmp/r_b.json" result_sha)" = "$(field "$tmp/on_a.json" download_sha)"
+drive "$b" $bob get "$s" >"$tmp/g.txt" 2>/dev/null
+check "another token: NOT_FOUND on B" grep -qx NOT_FOUND "$tmp/g.txt"
+
+# A replacement replica restores it at start; a change there is seen by B (reload).
+start_server --state-dir "$state" --tokens-file "$tmp/tokens"
+c=$addr
+drive "$c" $alice add "$s" >"$tmp/v.txt"
+check "change on the replacement" test "$(cat "$tmp/v.txt")" -eq 3
+drive "$c" $alice snapshot "$s" >"$tmp/on_c.json"
+drive "$b" $alice snapshot "$s" >"$tmp/on_b2.json"
+check "B sees the replacement's change (same metric)" same "$tmp/on_c.json" "$tmp/on_b2.json"
+check "B reloaded it" grep -q "reloaded session $s" "$tmp/server.log"
+
+# While something holds the session's lock no replica runs a call on it.
+flock -x "$state/$s/lock" sleep 60 &
+holder=$!
+sleep 0.5
+drive "$b" $alice snapshot "$s" 3 >"$tmp/busy.txt" 2>/dev/null
+check "call while the lock is held fails (deadline or UNAVAILABLE)" grep -qxE "DEADLINE_EXCEEDED|UNAVAILABLE" "$tmp/busy.txt"
+kill "$holder"
+wait "$holder" 2>/dev/null
+drive "$b" $alice snapshot "$s" >"$tmp/free.txt"
+check "once released the call runs" same "$tmp/on_c.json" "$tmp/free.txt"
+
+"$bin" session close "$s" --server "$b" --token-file <(echo $alice) >/dev/null
+check "close on B" test $? -eq 0
+check "the directory is gone" test ! -e "$state/$s"
+drive "$c" $alice get "$s" >"$tmp/g2.txt" 2>/dev/null
+check "closed on B: NOT_FOUND on the replacement" grep -qx NOT_FOUND "$tmp/g2.txt"
+finish
