@@ -18,7 +18,8 @@ import grpc
 import acsmesh_client
 from acsmesh_client import pb
 
-addr, token, cmd, arg = sys.argv[1:5]
+addr, token, cmd = sys.argv[1:4]
+arg = sys.argv[4] if len(sys.argv) > 4 else ""
 deadline = float(sys.argv[5]) if len(sys.argv) > 5 else 300.0
 c = acsmesh_client.Client(addr, token=None if token == "-" else token, deadline=deadline)
 POINTS = [x * 0.05 for x in range(-9, 10)]

@@ -28,7 +28,7 @@ s=$(drive "$a" $alice setup "$data/fandisk.off")
 check "session created on A" grep -qxE '[0-9a-f]{32}' <<<"$s"
 drive "$a" $alice snapshot "$s" >"$tmp/on_a.json"
 check "the token is not in the state directory" test -z "$(grep -rl $alice "$state")"
-kill -KILL "$a_pid"
+kill -KILL "$a_pid" 2>/dev/null
 wait "$a_pid" 2>/dev/null
 
 drive "$b" $alice snapshot "$s" >"$tmp/on_b.json"
@@ -50,9 +50,14 @@ check "B sees the replacement's change (same metric)" same "$tmp/on_c.json" "$tm
 check "B reloaded it" grep -q "reloaded session $s" "$tmp/server.log"
 
 # While something holds the session's lock no replica runs a call on it.
-flock -x "$state/$s/lock" sleep 60 &
+"$py" -c "
+import fcntl, sys, time
+f = open(sys.argv[1])
+fcntl.flock(f, fcntl.LOCK_EX)
+print('locked', flush=True)
+time.sleep(60)" "$state/$s/lock" >"$tmp/holder.txt" 2>&1 &
 holder=$!
-sleep 0.5
+for _ in $(seq 100); do grep -q locked "$tmp/holder.txt" && break; sleep 0.1; done
 drive "$b" $alice snapshot "$s" 3 >"$tmp/busy.txt" 2>/dev/null
 check "call while the lock is held fails (deadline or UNAVAILABLE)" grep -qxE "DEADLINE_EXCEEDED|UNAVAILABLE" "$tmp/busy.txt"
 kill "$holder"

@@ -25,7 +25,7 @@ s2=$(drive empty)
 drive snapshot "$s1" >"$tmp/s1.json"
 drive snapshot "$s2" >"$tmp/s2.json"
 check "snapshot has a result and a control space" test "$(json "$tmp/s1.json" "'download_sha' in j and 'acs_sha' in j and j['control_space_version']")" = 2
-check "manifest and parts on disk" test -s "$state/$s1/manifest.json" -a -s "$state/$s1/lock"
+check "manifest and parts on disk" test -s "$state/$s1/manifest.json" -a -f "$state/$s1/lock"
 check "no token or temporary file left" test -z "$(find "$state" -name '.tmp-*')"
 
 # -- kill -9 and restart: nothing lost ------------------------------------------------------
