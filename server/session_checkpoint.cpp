@@ -483,8 +483,8 @@ void SessionCheckpoints::save(Session& s) {
                                    "memory only",
                                    s.id, dir.string(), e.what()));
   }
-  std::uint64_t written = 0;  // bytes of the parts this generation introduced
-  for (const auto& p : {next.mesh, next.control_space, next.result}) {
+  std::uint64_t written = 0;  // bytes of the parts this save wrote (a mesh is staged earlier)
+  for (const auto& p : {next.control_space, next.result}) {
     if (p && p->file.find(fmt::format("-{}.", next.generation)) != std::string::npos) {
       written += p->bytes;
     }
