@@ -10,7 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtbb-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libpng-dev
   libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc
-  python3-grpcio python3-protobuf python3-numpy openssl
+  python3-grpcio python3-protobuf python3-numpy openssl libssl-dev
 )
 # Test tools (not needed to build; ACSMESH_SETUP=build skips them, as docker/Dockerfile does):
 # nginx for the loopback affinity test, python3-yaml for the manifest and compose checks, and
