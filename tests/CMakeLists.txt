@@ -6,9 +6,12 @@ target_link_libraries(acsmesh_unit_tests PRIVATE acsmesh_engine GTest::gtest_mai
                                                  nlohmann_json::nlohmann_json)
 # Unit tests may exercise internal headers (engine/src/<area>/*.hpp) such as the format readers.
 target_include_directories(acsmesh_unit_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src)
+# fuzz_regressions_test replays fuzz/regressions/ through the fuzz targets' own support headers.
+target_include_directories(acsmesh_unit_tests PRIVATE ${CMAKE_SOURCE_DIR}/fuzz)
 target_compile_definitions(acsmesh_unit_tests PRIVATE
   ACSMESH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  ACSMESH_SHARED_MESH_DIR="${CMAKE_SOURCE_DIR}/../shared/data/meshes")
+  ACSMESH_SHARED_MESH_DIR="${CMAKE_SOURCE_DIR}/../shared/data/meshes"
+  ACSMESH_FUZZ_REGRESSIONS_DIR="${CMAKE_SOURCE_DIR}/fuzz/regressions")
 acsmesh_set_warnings(acsmesh_unit_tests)
 gtest_discover_tests(acsmesh_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 

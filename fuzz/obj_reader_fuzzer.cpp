@@ -1,0 +1,11 @@
+// libFuzzer target: the OBJ reader (read_mesh_bytes with MeshFormat::kObj) and preprocessing.
+#include "mesh_fuzz_support.hpp"
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  acsmesh::fuzz::quiet_openmesh();
+  return 0;
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return acsmesh::fuzz::fuzz_mesh_bytes(acsmesh::MeshFormat::kObj, data, size);
+}

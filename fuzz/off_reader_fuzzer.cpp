@@ -1,0 +1,11 @@
+// libFuzzer target: the OFF reader (read_mesh_bytes with MeshFormat::kOff) and preprocessing.
+#include "mesh_fuzz_support.hpp"
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  acsmesh::fuzz::quiet_openmesh();
+  return 0;
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return acsmesh::fuzz::fuzz_mesh_bytes(acsmesh::MeshFormat::kOff, data, size);
+}
