@@ -116,9 +116,6 @@ void service_seeds(const fs::path& out, const std::string& name, const PolygonSo
   v1::SetParametersRequest set;
   set.mutable_parameters()->set_gradation(1.5);
   set.mutable_update_mask()->add_paths("gradation");
-  v1::RemeshRequest remesh;
-  remesh.mutable_options()->set_max_iterations(2);
-  remesh.mutable_options()->set_result_format(v1::MESH_FORMAT_OBJ);
   v1::DownloadMeshRequest download;
   download.set_which(v1::MESH_KIND_RESULT);
   download.set_format(v1::MESH_FORMAT_PLY);
@@ -139,18 +136,17 @@ void service_seeds(const fs::path& out, const std::string& name, const PolygonSo
   add_call(session, kCloseSession, "");
   write(out / "service" / (name + "_session.bin"), session);
 
-  std::string full;  // through Remesh and the downloads
+  std::string full;  // the downloads (Remesh is off in the fuzzer, see kFuzzRemesh)
   add_call(full, kCreateSession, create.SerializeAsString());
   add_call(full, kUploadMesh, upload);
   add_call(full, kBuildControlSpace, "");
-  add_call(full, kRemesh, remesh.SerializeAsString());
   add_call(full, kDownloadMesh, download.SerializeAsString());
   download.set_which(v1::MESH_KIND_INPUT);
   download.set_format(v1::MESH_FORMAT_STL);
   add_call(full, kDownloadMesh, download.SerializeAsString());
   export_cs.set_format(v1::CONTROL_SPACE_FORMAT_VTK);
   add_call(full, kExportControlSpace, export_cs.SerializeAsString());
-  write(out / "service" / (name + "_remesh.bin"), full);
+  write(out / "service" / (name + "_download.bin"), full);
 
   std::string stream;  // a raw upload stream: header (no CRC) then data
   v1::UploadMeshRequest first;

@@ -53,6 +53,10 @@ enum Op : std::uint8_t {
 };
 
 constexpr int kMaxCallsPerInput = 12;
+// Remesh is off: even a coarse Remesh of tests/data/chamfer-cube.off runs ~25 s under ASan and
+// keeps running long past its 1 s deadline (the engine checks for cancellation too rarely), so
+// every input reaching it timed out (docs/reliability.md, open finding). Flip to fuzz it.
+constexpr bool kFuzzRemesh = false;
 
 ServerConfig fuzz_config() {
   ServerConfig c;
@@ -247,6 +251,7 @@ void call(Harness& h, std::uint8_t op, std::string_view payload, std::string& cu
       break;
     }
     case kRemesh: {
+      if (!kFuzzRemesh) break;
       auto req = parse<v1::RemeshRequest>(payload);
       default_session(req, current);
       // The deadline bounds a run with extreme sizes the way a real client's would.

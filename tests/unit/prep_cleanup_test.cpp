@@ -145,6 +145,21 @@ TEST(PrepCleanup, RejectsBadIndicesAndParameters) {
   EXPECT_THROW(prepare_mesh(make_cube(), o), InputError);
 }
 
+// Fuzzer finding (ply_reader_fuzzer, fuzz/regressions/): finite coordinates of about ±1e308
+// overflow the bounding-box diagonal; welding then cast NaN cell coordinates to int64 (UB).
+TEST(PrepCleanup, RejectsCoordinatesWhoseExtentOverflows) {
+  PolygonSoup s = make_cube();
+  s.points[0] = Eigen::Vector3d(-1.7e308, 0, 0);
+  s.points[1] = Eigen::Vector3d(1.7e308, 0, 0);
+  try {
+    prepare_mesh(s);
+    FAIL() << "an overflowing extent must throw";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.kind(), InputError::Kind::kNonFinite);
+    EXPECT_NE(std::string(e.what()).find("diagonal overflows"), std::string::npos) << e.what();
+  }
+}
+
 TEST(PrepCleanup, ToSoupRoundTripsTheMesh) {
   const PreparedMesh p = prepare_mesh(make_cube());
   const PolygonSoup back = to_soup(p.mesh);

@@ -94,7 +94,14 @@ double referenced_diagonal(const PolygonSoup& soup, const char* source) {
       hi = hi.cwiseMax(p);
     }
   }
-  return soup.corners.empty() ? 0.0 : (hi - lo).norm();
+  const double diagonal = soup.corners.empty() ? 0.0 : (hi - lo).norm();
+  // Finite coordinates near ±DBL_MAX can still overflow the extent (found by fuzzing: an
+  // infinite diagonal made the welding tolerance infinite and its cell index NaN).
+  if (!std::isfinite(diagonal)) {
+    throw InputError(InputError::Kind::kNonFinite, source, "bounding box",
+                     "the coordinates span more than the double range (diagonal overflows)");
+  }
+  return diagonal;
 }
 
 std::vector<std::uint32_t> weld_vertices(const PolygonSoup& soup, double tolerance, double diagonal,
