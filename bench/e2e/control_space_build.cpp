@@ -121,19 +121,53 @@ int main(int argc, char** argv) {
         "update phases: insertion without smoothing %.4f s (%zu nodes changed, %zu splits)\n",
         t_ins, ins.nodes_changed, ins.leaves_split);
   }
-  acsmesh::OctreeControlSpace live = cs.clone();
-  t0 = Clock::now();
-  auto report = live.update(extra);
-  const double update = since(t0);
-  std::vector<acsmesh::MetricSource> all = g.sources;
-  all.insert(all.end(), extra.begin(), extra.end());
-  acsmesh::OctreeControlSpace rebuilt(bbox, cp);
-  t0 = Clock::now();
-  rebuilt.build(all, acsmesh::BuildMethod::kIntersection);
-  const double rebuild = since(t0);
-  std::printf(
-      "update of 1000 sources: %.4f s (%zu nodes changed, %zu touched); full rebuild: "
-      "%.3f s; rebuild/update = %.1fx\n",
-      update, report.nodes_changed, report.nodes_touched, rebuild, rebuild / update);
+  // Update vs a full rebuild from all sources (the old ones and the 1000 new ones).
+  auto compare = [&](const char* what, const std::vector<acsmesh::MetricSource>& add) {
+    acsmesh::OctreeControlSpace live = cs.clone();
+    auto t = Clock::now();
+    const auto report = live.update(add);
+    const double update = since(t);
+    std::vector<acsmesh::MetricSource> all = g.sources;
+    all.insert(all.end(), add.begin(), add.end());
+    acsmesh::OctreeControlSpace rebuilt(bbox, cp);
+    t = Clock::now();
+    rebuilt.build(all, acsmesh::BuildMethod::kIntersection);
+    const double rebuild = since(t);
+    std::printf(
+        "update of 1000 sources, %s: %.4f s (%zu nodes changed, %zu touched, %zu splits); "
+        "full rebuild: %.3f s; rebuild/update = %.1fx\n",
+        what, update, report.nodes_changed, report.nodes_touched, report.leaves_split, rebuild,
+        rebuild / update);
+  };
+  compare("isotropic at half the smallest size, random vertices", extra);
+
+  // What an adaptive simulation asks for: the current field refined by a factor of 2, keeping
+  // its anisotropy, where its error estimate is high — a region (the 1000 vertices nearest a
+  // random one) or, as a harder case, 1000 vertices spread over the whole surface.
+  auto refined = [&](std::vector<Eigen::Vector3d> at) {
+    std::vector<acsmesh::MetricSource> s;
+    for (const auto& p : at) {
+      acsmesh::MetricSource m;
+      m.position = p;
+      m.metric = acsmesh::Metric::from_length_form(0.5 * cs.length_form_at(p));
+      s.push_back(m);
+    }
+    return s;
+  };
+  {
+    const Eigen::Vector3d c = points[rng() % points.size()];
+    std::vector<Eigen::Vector3d> near = points;
+    std::nth_element(near.begin(), near.begin() + 1000, near.end(),
+                     [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+                       return (a - c).squaredNorm() < (b - c).squaredNorm();
+                     });
+    near.resize(1000);
+    compare("field refined x2 in a region (1000 nearest vertices)", refined(near));
+  }
+  {
+    std::vector<Eigen::Vector3d> spread;
+    for (int i = 0; i < 1000; ++i) spread.push_back(points[rng() % points.size()]);
+    compare("field refined x2 at random vertices", refined(spread));
+  }
   return 0;
 }

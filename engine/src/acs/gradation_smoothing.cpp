@@ -7,7 +7,6 @@
 
 #include <cmath>
 #include <functional>
-#include <memory>
 #include <queue>
 #include <utility>
 
@@ -21,21 +20,62 @@ namespace {
 // above the rounding of the bound (~1e-13) and far below any size that matters.
 constexpr double kChangeTolerance = 1e-9;
 
-// Node edges found on first use: a node is popped several times (anisotropic bounds can come
-// back), and each lookup costs 8 point locations.
-class NeighbourCache {
+// Node edges and hanging flags found on first use (8 point locations each; a node is popped
+// several times when anisotropic bounds come back), kept in d.scratch. Construction sizes the
+// scratch for the current nodes (amortised: it only grows), destruction resets the entries
+// used, also when smoothing throws, so the next run starts clean.
+class NodeInfo {
  public:
-  explicit NeighbourCache(std::size_t n)
-      : nbs_(std::make_unique<std::array<std::int32_t, 6>[]>(n)), count_(n, -1) {}
-  int get(const OctreeData& d, std::int32_t a, const std::int32_t*& out) {
-    if (count_[a] < 0) count_[a] = static_cast<std::int8_t>(d.neighbours(a, nbs_[a]));
-    out = nbs_[a].data();
-    return count_[a];
+  explicit NodeInfo(OctreeData& d) : d_(d), s_(d.scratch) {
+    const std::size_t n = d.t.size();
+    if (s_.count.size() < n) {
+      s_.nbs.resize(n);
+      s_.count.resize(n, -1);
+      s_.flags.resize(n, 0);
+    }
+    segments_ = d.params.gradation == GradationMode::kSegments;
+  }
+  ~NodeInfo() {
+    for (std::int32_t a : s_.used) {
+      s_.count[a] = -1;
+      s_.flags[a] = 0;
+    }
+    s_.used.clear();
+  }
+  NodeInfo(const NodeInfo&) = delete;
+  NodeInfo& operator=(const NodeInfo&) = delete;
+
+  int neighbours(std::int32_t a, const std::int32_t*& out) {
+    ensure(a);
+    out = s_.nbs[a].data();
+    return s_.count[a];
+  }
+  // One of the 27 real points of a leaf interpolated through its virtual subdivision
+  // (hanging_flags, computed locally).
+  bool hanging(std::int32_t a) {
+    ensure(a);
+    return (s_.flags[a] & SmoothScratch::kHanging) != 0;
+  }
+  // Sets flag f on a; true when it was not set before.
+  bool mark(std::int32_t a, std::uint8_t f) {
+    ensure(a);
+    if (s_.flags[a] & f) return false;
+    s_.flags[a] |= f;
+    return true;
   }
 
  private:
-  std::unique_ptr<std::array<std::int32_t, 6>[]> nbs_;
-  std::vector<std::int8_t> count_;
+  void ensure(std::int32_t a) {
+    if (s_.count[a] >= 0) return;
+    bool h = false;
+    s_.count[a] = static_cast<std::int8_t>(d_.neighbours(a, s_.nbs[a], &h));
+    if (h && segments_) s_.flags[a] |= SmoothScratch::kHanging;
+    s_.used.push_back(a);
+  }
+
+  const OctreeData& d_;
+  SmoothScratch& s_;
+  bool segments_ = true;
 };
 }  // namespace
 
@@ -58,11 +98,9 @@ double edge_ratio(const OctreeData& d, const std::vector<std::uint8_t>& flags, s
 }
 
 SmoothResult smooth_gradation(OctreeData& d, std::span<const std::int32_t> seeds, bool all) {
-  const std::vector<std::uint8_t> flags = hanging_flags(d);
   using Entry = std::pair<double, std::int32_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
   const std::size_t n = d.t.size();
-  std::vector<std::uint8_t> popped(n, 0), changed(n, 0);
   if (all) {
     std::vector<Entry> init;
     init.reserve(n);
@@ -71,7 +109,7 @@ SmoothResult smooth_gradation(OctreeData& d, std::span<const std::int32_t> seeds
   } else {
     for (std::int32_t s : seeds) heap.emplace(d.hmin[s], s);
   }
-  NeighbourCache cache(n);
+  NodeInfo info(d);
   const double beta = edge_gradation_ratio(d.params);
   SmoothResult r;
   Eigen::Matrix3d tb_new;
@@ -79,12 +117,10 @@ SmoothResult smooth_gradation(OctreeData& d, std::span<const std::int32_t> seeds
     const auto [k, a] = heap.top();
     heap.pop();
     if (k != d.hmin[a]) continue;  // stale: a newer, smaller entry exists
-    if (!popped[a]) {
-      popped[a] = 1;
-      ++r.touched;
-    }
+    if (info.mark(a, SmoothScratch::kPopped)) ++r.touched;
     const std::int32_t* nbs = nullptr;
-    const int count = cache.get(d, a, nbs);
+    const int count = info.neighbours(a, nbs);
+    const bool a_hanging = info.hanging(a);
     const Eigen::Vector3d xa = d.position(a);
     const Eigen::Matrix3d ta = d.t[a];
     const Eigen::Matrix3d ta_inv = ta.inverse();
@@ -94,7 +130,7 @@ SmoothResult smooth_gradation(OctreeData& d, std::span<const std::int32_t> seeds
     for (int i = 0; i < count; ++i) {
       const std::int32_t b = nbs[i];
       const Eigen::Vector3d e = d.position(b) - xa;
-      const double lb = flags[a] && flags[b] ? 0.5 * log_beta : log_beta;
+      const double lb = a_hanging && info.hanging(b) ? 0.5 * log_beta : log_beta;
       // Cheap exit: grown(a) has every size >= hmin_a·(1 + ℓ·ln β) with ℓ >= |e|/hmax_a, so
       // if b is no coarser than that in any direction it cannot change.
       if (d.hmax[b] <= d.hmin[a] * (1.0 + e.norm() / d.hmax[a] * lb)) continue;
@@ -103,10 +139,7 @@ SmoothResult smooth_gradation(OctreeData& d, std::span<const std::int32_t> seeds
       if ((tb_new - d.t[b]).norm() > kChangeTolerance * d.t[b].norm()) {
         d.set_node(b, tb_new, lo, hi);
         heap.emplace(d.hmin[b], b);
-        if (!changed[b]) {
-          changed[b] = 1;
-          ++r.changed;
-        }
+        if (info.mark(b, SmoothScratch::kChanged)) ++r.changed;
       }
     }
   }

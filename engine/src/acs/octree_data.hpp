@@ -34,10 +34,10 @@ inline Lattice unpack_key(std::uint64_t k) {
 }
 
 struct Cell {
-  Lattice origin{};                // lattice coordinates of the min corner
-  std::int32_t first_child = -1;   // -1 for a leaf; children are 8 consecutive cells
-  std::int32_t sub = -1;           // leaf with real nodes at child positions: index in subdiv
-  std::uint8_t level = 0;          // 0 = root cell
+  Lattice origin{};                      // lattice coordinates of the min corner
+  std::int32_t first_child = -1;         // -1 for a leaf; children are 8 consecutive cells
+  std::int32_t sub = -1;                 // leaf with real nodes at child positions: index in subdiv
+  std::uint8_t level = 0;                // 0 = root cell
   std::array<std::int32_t, 8> corner{};  // node index; bit 0 = +x, bit 1 = +y, bit 2 = +z
 };
 
@@ -45,18 +45,34 @@ struct Cell {
 // the point is no real node (its value is then derived from the leaf's corners).
 using Subdivision = std::array<std::int32_t, 27>;
 
+// Per-node state of a gradation smoothing run. It lives with the data between runs, clean
+// (count -1, flags 0), and a run resets only the entries it used (listed in used), so that
+// smoothing after an update costs O(nodes it reaches) rather than O(all nodes).
+struct SmoothScratch {
+  std::vector<std::array<std::int32_t, 6>> nbs;  // edge neighbours, valid when count >= 0
+  std::vector<std::int8_t> count;                // -1: not computed in this run
+  std::vector<std::uint8_t> flags;               // kHanging | kPopped | kChanged
+  std::vector<std::int32_t> used;                // nodes whose count is set
+  static constexpr std::uint8_t kHanging = 1, kPopped = 2, kChanged = 4;
+};
+
 struct OctreeData {
   ControlSpaceParameters params;
   Eigen::AlignedBox3d box;
   std::array<int, 3> roots{1, 1, 1};
-  Lattice extent{};                 // roots[i] << kMaxLevels
-  Eigen::Vector3d unit;             // physical length of one lattice step per axis
+  Lattice extent{};      // roots[i] << kMaxLevels
+  Eigen::Vector3d unit;  // physical length of one lattice step per axis
   std::vector<Cell> cells;
+  // cells[c].first_child again, packed: point location reads only this (4 bytes per cell
+  // instead of a 56-byte Cell per level), so descents stay in cache. Kept by push_cell and
+  // set_children, the only writers of first_child.
+  std::vector<std::int32_t> child;
   std::vector<Subdivision> subdiv;
-  std::vector<Eigen::Matrix3d> t;   // node length forms
-  std::vector<std::uint64_t> key;   // node lattice keys
-  std::vector<double> hmin, hmax;   // cached extreme sizes of each node (gradation filter)
+  std::vector<Eigen::Matrix3d> t;  // node length forms
+  std::vector<std::uint64_t> key;  // node lattice keys
+  std::vector<double> hmin, hmax;  // cached extreme sizes of each node (gradation filter)
   std::unordered_map<std::uint64_t, std::int32_t> index;  // key -> node
+  SmoothScratch scratch;  // gradation smoothing's per-node state (clean between runs)
 
   // Sets up the root grid over box (already inflated) filled with isotropic params.h_max; the
   // grid follows the box aspect unless given (the loader restores the stored one).
@@ -67,6 +83,36 @@ struct OctreeData {
 
   static std::uint32_t cell_size(int level) { return std::uint32_t{1} << (kMaxLevels - level); }
   bool is_leaf(std::int32_t c) const { return cells[c].first_child < 0; }
+  void push_cell(const Cell& c) {
+    cells.push_back(c);
+    child.push_back(c.first_child);
+  }
+  void set_children(std::int32_t c, std::int32_t first) {
+    cells[c].first_child = first;
+    child[c] = first;
+  }
+
+  // Root cell containing the lattice unit cube with min corner (x, y, z) (each < extent).
+  std::int32_t root_of(std::uint32_t x, std::uint32_t y, std::uint32_t z) const {
+    return static_cast<std::int32_t>(
+        ((z >> kMaxLevels) * static_cast<std::uint32_t>(roots[1]) + (y >> kMaxLevels)) *
+            static_cast<std::uint32_t>(roots[0]) +
+        (x >> kMaxLevels));
+  }
+  // Descends from cell c at level to the leaf containing the unit cube (x, y, z); path[l]
+  // receives the cell at each level l passed (path may be null). Returns the leaf, and its
+  // level in level.
+  std::int32_t descend(std::int32_t c, int& level, std::uint32_t x, std::uint32_t y,
+                       std::uint32_t z, std::int32_t* path) const {
+    for (std::int32_t f = child[c]; f >= 0; f = child[c]) {
+      const int shift = kMaxLevels - 1 - level;
+      c = f + static_cast<std::int32_t>(((x >> shift) & 1u) | (((y >> shift) & 1u) << 1) |
+                                        (((z >> shift) & 1u) << 2));
+      ++level;
+      if (path) path[level] = c;
+    }
+    return c;
+  }
 
   // Leaf containing the lattice unit cube with min corner (x, y, z) (each < extent).
   std::int32_t locate(std::uint32_t x, std::uint32_t y, std::uint32_t z) const;
@@ -109,8 +155,10 @@ struct OctreeData {
   void refresh_subdivision(std::int32_t leaf);
 
   // Up to 6 nodes joined to node n by a leaf edge (nearest along ±x, ±y, ±z), into out;
-  // returns the count.
-  int neighbours(std::int32_t n, std::array<std::int32_t, 6>& out) const;
+  // returns the count. hanging (when given) is set to whether some leaf touching n is
+  // interpolated through its virtual subdivision, i.e. n is one of that leaf's 27 real points
+  // (with 2:1 balance every node a leaf touches lies on its 3×3×3 grid).
+  int neighbours(std::int32_t n, std::array<std::int32_t, 6>& out, bool* hanging = nullptr) const;
 
   // Leaf touching cell c in direction d (each in -1..1), or -1 outside the lattice.
   std::int32_t neighbour_leaf(std::int32_t c, int dx, int dy, int dz) const;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cstdint>
 #include <stdexcept>
 #include <vector>
@@ -104,27 +105,39 @@ void OctreeControlSpace::metric_at(std::span<const Eigen::Vector3d> p, std::span
     for (std::uint64_t v : order) tmp[count[(v >> shift) & 1023u]++] = v;
     order.swap(tmp);
   }
+  // Descend from the deepest cell the point shares with the previous one: in Morton order
+  // that is usually the leaf itself or its parent, so most queries cost no descent at all.
+  std::array<std::int32_t, acs::kMaxLevels + 1> path{};
   std::int32_t leaf = -1;
-  std::uint32_t lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
-  for (std::uint64_t v : order) {
-    const auto i = static_cast<std::size_t>(v & 0xffffffffu);
+  int leaf_level = 0;
+  std::uint32_t prev[3] = {0, 0, 0};
+  for (std::size_t j = 0; j < n; ++j) {
+    if (j + 16 < n) __builtin_prefetch(&g[order[j + 16] & 0xffffffffu]);
+    const auto i = static_cast<std::size_t>(order[j] & 0xffffffffu);
     const Eigen::Vector3d& gi = g[i];
     std::uint32_t q[3];
     for (int k = 0; k < 3; ++k) {
       const auto c = static_cast<std::uint32_t>(gi(k));
       q[k] = c < d.extent[k] ? c : d.extent[k] - 1;
     }
-    // Reuse the previous leaf while the point stays in it (no descent at all).
-    if (leaf < 0 || q[0] < lo[0] || q[0] >= hi[0] || q[1] < lo[1] || q[1] >= hi[1] ||
-        q[2] < lo[2] || q[2] >= hi[2]) {
-      leaf = d.locate(q[0], q[1], q[2]);
-      const acs::Cell& c = d.cells[leaf];
-      const std::uint32_t size = acs::OctreeData::cell_size(c.level);
-      for (int k = 0; k < 3; ++k) {
-        lo[k] = c.origin[k];
-        hi[k] = c.origin[k] + size;
+    const std::uint32_t diff = (q[0] ^ prev[0]) | (q[1] ^ prev[1]) | (q[2] ^ prev[2]);
+    if (leaf < 0 || (diff >> (acs::kMaxLevels - leaf_level)) != 0) {
+      int level = 0;
+      std::int32_t start;
+      if (leaf < 0 || (diff >> acs::kMaxLevels) != 0) {
+        start = d.root_of(q[0], q[1], q[2]);
+        path[0] = start;
+      } else {
+        // Highest differing bit b: the octant choices above level 14 - b are shared.
+        level = acs::kMaxLevels - std::bit_width(diff);
+        start = path[level];
       }
+      leaf = d.descend(start, level, q[0], q[1], q[2], path.data());
+      leaf_level = level;
     }
+    prev[0] = q[0];
+    prev[1] = q[1];
+    prev[2] = q[2];
     out[i] = Metric::from_length_form(d.value_in_leaf(leaf, gi));
   }
 }

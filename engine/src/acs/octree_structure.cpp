@@ -66,6 +66,7 @@ void OctreeData::init(const Eigen::AlignedBox3d& inflated_box, const ControlSpac
     unit(k) = e(k) / extent[k];
   }
   cells.clear();
+  child.clear();
   subdiv.clear();
   t.clear();
   key.clear();
@@ -90,25 +91,15 @@ void OctreeData::init(const Eigen::AlignedBox3d& inflated_box, const ControlSpac
           c.corner[i] = node_at(c.origin[0] + (i & 1) * s, c.origin[1] + ((i >> 1) & 1) * s,
                                 c.origin[2] + ((i >> 2) & 1) * s);
         }
-        cells.push_back(c);
+        push_cell(c);
       }
     }
   }
 }
 
 std::int32_t OctreeData::locate(std::uint32_t x, std::uint32_t y, std::uint32_t z) const {
-  constexpr std::uint32_t root_shift = kMaxLevels;
-  std::int32_t c = static_cast<std::int32_t>(
-      ((z >> root_shift) * roots[1] + (y >> root_shift)) * roots[0] + (x >> root_shift));
   int level = 0;
-  while (cells[c].first_child >= 0) {
-    const int shift = kMaxLevels - 1 - level;
-    const int octant = static_cast<int>(((x >> shift) & 1u) | (((y >> shift) & 1u) << 1) |
-                                        (((z >> shift) & 1u) << 2));
-    c = cells[c].first_child + octant;
-    ++level;
-  }
-  return c;
+  return descend(root_of(x, y, z), level, x, y, z, nullptr);
 }
 
 Eigen::Vector3d OctreeData::to_lattice(const Eigen::Vector3d& p) const {
@@ -178,8 +169,8 @@ Eigen::Matrix3d OctreeData::value_in_leaf(std::int32_t leaf, const Eigen::Vector
   double u[3];
   for (int k = 0; k < 3; ++k) u[k] = std::clamp((g(k) - c.origin[k]) / s, 0.0, 1.0);
   const double x0 = 1.0 - u[0], y0 = 1.0 - u[1], z0 = 1.0 - u[2];
-  const std::array<double, 8> w{x0 * y0 * z0,     u[0] * y0 * z0,     x0 * u[1] * z0,
-                                u[0] * u[1] * z0, x0 * y0 * u[2],     u[0] * y0 * u[2],
+  const std::array<double, 8> w{x0 * y0 * z0,     u[0] * y0 * z0,    x0 * u[1] * z0,
+                                u[0] * u[1] * z0, x0 * y0 * u[2],    u[0] * y0 * u[2],
                                 x0 * u[1] * u[2], u[0] * u[1] * u[2]};
   Eigen::Matrix3d r = w[0] * t[c.corner[0]];
   for (int i = 1; i < 8; ++i) r.noalias() += w[i] * t[c.corner[i]];
@@ -321,8 +312,8 @@ std::size_t OctreeData::split(std::int32_t leaf, std::vector<std::int32_t>* crea
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
         if (dx == 0 && dy == 0 && dz == 0) continue;
-        for (std::int32_t nb = neighbour_leaf(leaf, dx, dy, dz);
-             nb >= 0 && cells[nb].level < level; nb = neighbour_leaf(leaf, dx, dy, dz)) {
+        for (std::int32_t nb = neighbour_leaf(leaf, dx, dy, dz); nb >= 0 && cells[nb].level < level;
+             nb = neighbour_leaf(leaf, dx, dy, dz)) {
           count += split(nb, created, on_split);
         }
       }
@@ -366,9 +357,9 @@ std::size_t OctreeData::split(std::int32_t leaf, std::vector<std::int32_t>* crea
       const int a = ox + (j & 1), b = oy + ((j >> 1) & 1), cc = oz + ((j >> 2) & 1);
       ch.corner[j] = pts[a + 3 * b + 9 * cc];
     }
-    cells.push_back(ch);
+    push_cell(ch);
   }
-  cells[leaf].first_child = first;
+  set_children(leaf, first);
   cells[leaf].sub = -1;
   // Same-level leaves touching the split one now see real nodes at their child positions.
   for (int dz = -1; dz <= 1; ++dz) {
@@ -409,9 +400,9 @@ void OctreeData::split_raw(std::int32_t leaf, const Eigen::Matrix3d& value) {
     for (int j = 0; j < 8; ++j) {
       ch.corner[j] = pts[(ox + (j & 1)) + 3 * (oy + ((j >> 1) & 1)) + 9 * (oz + ((j >> 2) & 1))];
     }
-    cells.push_back(ch);
+    push_cell(ch);
   }
-  cells[leaf].first_child = first;
+  set_children(leaf, first);
 }
 
 bool OctreeData::balanced() const {
@@ -429,12 +420,13 @@ bool OctreeData::balanced() const {
   return true;
 }
 
-int OctreeData::neighbours(std::int32_t n, std::array<std::int32_t, 6>& out) const {
+int OctreeData::neighbours(std::int32_t n, std::array<std::int32_t, 6>& out, bool* hanging) const {
   const Lattice l = unpack_key(key[n]);
   std::array<std::uint32_t, 6> dist;
   dist.fill(~0u);
   std::array<std::int32_t, 6> best;
   best.fill(-1);
+  if (hanging) *hanging = false;
   for (int o = 0; o < 8; ++o) {
     std::uint32_t q[3];
     bool inside = true;
@@ -451,6 +443,7 @@ int OctreeData::neighbours(std::int32_t n, std::array<std::int32_t, 6>& out) con
     if (!inside) continue;
     const std::int32_t leaf = locate(q[0], q[1], q[2]);
     const Cell& c = cells[leaf];
+    if (hanging && c.sub >= 0) *hanging = true;
     const std::uint32_t s = cell_size(c.level);
     int corner = 0;
     bool is_corner = true;
@@ -490,8 +483,11 @@ int OctreeData::neighbours(std::int32_t n, std::array<std::int32_t, 6>& out) con
 std::size_t OctreeData::bytes() const {
   std::size_t b = sizeof(*this);
   b += cells.capacity() * sizeof(Cell) + subdiv.capacity() * sizeof(Subdivision);
+  b += child.capacity() * sizeof(std::int32_t);
   b += t.capacity() * sizeof(Eigen::Matrix3d) + key.capacity() * sizeof(std::uint64_t);
   b += (hmin.capacity() + hmax.capacity()) * sizeof(double);
+  b += scratch.nbs.capacity() * sizeof(scratch.nbs[0]) + scratch.count.capacity() +
+       scratch.flags.capacity() + scratch.used.capacity() * sizeof(std::int32_t);
   // unordered_map: one bucket pointer each plus a heap node (next pointer + pair + hash).
   b += index.bucket_count() * sizeof(void*) + index.size() * (sizeof(void*) + 24);
   return b;
