@@ -1,6 +1,7 @@
 // Gradation smoothing and incremental updates of the octree control space.
 
 #include "acsmesh/octree_control_space.hpp"
+#include "acsmesh/control_space_io.hpp"
 #include "acsmesh/uniform_grid_control_space.hpp"
 
 #include "acs_test_support.hpp"
@@ -262,6 +263,28 @@ TEST(AcsGradation, IncrementalUpdateMatchesRebuildAndStaysLocal) {
             << ", worst delta " << worst << "\n";
   EXPECT_LT(rep.nodes_touched * 4, rebuild.nodes_touched);
   EXPECT_GT(rep.nodes_touched, 0u);
+}
+
+TEST(AcsGradation, RepeatedUpdatesMatchUpdatesOfAFreshCopy) {
+  // Smoothing keeps per-node state between runs and resets only what it used; a space that
+  // has been built and updated must then behave exactly like a freshly loaded copy of itself.
+  for (GradationMode mode : {GradationMode::kSegments, GradationMode::kEdges}) {
+    ControlSpaceParameters p = params();
+    p.gradation = mode;
+    OctreeControlSpace live(unit_box(), p);
+    live.build(sphere_sources(2000, 81, 0.01), BuildMethod::kIntersection);
+    for (int round = 0; round < 3; ++round) {
+      std::vector<MetricSource> extra = sphere_sources(60, 90 + round, 0.004);
+      for (auto& s : extra) s.position += Eigen::Vector3d(0.02 * round, 0.0, 0.0);
+      OctreeControlSpace fresh = deserialize_control_space(serialize_control_space(live));
+      const ControlSpaceUpdateReport a = live.update(extra);
+      const ControlSpaceUpdateReport b = fresh.update(extra);
+      EXPECT_EQ(a.nodes_touched, b.nodes_touched);
+      EXPECT_EQ(a.nodes_changed, b.nodes_changed);
+      EXPECT_GT(a.nodes_touched, 0u);
+      ASSERT_EQ(serialize_control_space(live), serialize_control_space(fresh)) << "round " << round;
+    }
+  }
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <unordered_map>
 
@@ -299,6 +300,40 @@ TEST(AcsOctreeQueries, SortedBatchEqualsSingleQueriesInsideAndOutsideTheBox) {
   std::vector<Eigen::Vector3d> pts(5000);
   for (auto& x : pts) x = testing::random_point(rng, wide);
   pts[7] = Eigen::Vector3d(std::nan(""), 0.5, 0.5);
+  std::vector<Metric> out(pts.size());
+  cs.metric_at(pts, out);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    ASSERT_EQ(out[i].length_form(), cs.metric_at(pts[i]).length_form()) << "point " << i;
+  }
+}
+
+}  // namespace
+}  // namespace acsmesh
+
+namespace acsmesh {
+namespace {
+
+TEST(AcsOctreeQueries, ClusteredBatchWithSharedDescentsEqualsSingleQueries) {
+  // Points packed near the refined sphere (many per leaf, neighbours differing in deep levels
+  // only), plus points across root cells and outside the box: the batched path starts each
+  // descent from the cell shared with the previous point, and must land in the same leaf.
+  ControlSpaceParameters p;
+  p.h_max = 0.2;
+  p.h_min = 1e-4;
+  OctreeControlSpace cs(testing::unit_box(), p);
+  cs.build(testing::sphere_sources(3000, 71, 0.003), BuildMethod::kIntersection);
+  ASSERT_GE(cs.stats().max_depth, 5);
+  std::mt19937_64 rng(72);
+  std::normal_distribution<> jitter(0.0, 1e-3);
+  std::vector<Eigen::Vector3d> pts;
+  for (const auto& s : testing::sphere_sources(20000, 73, 0.003)) {
+    pts.push_back(s.position + Eigen::Vector3d(jitter(rng), jitter(rng), jitter(rng)));
+  }
+  const Eigen::AlignedBox3d wide(Eigen::Vector3d::Constant(-0.5), Eigen::Vector3d::Constant(1.5));
+  for (int i = 0; i < 3000; ++i) pts.push_back(testing::random_point(rng, wide));
+  // Exactly on lattice planes and on the box faces.
+  for (int i = 0; i <= 64; ++i) pts.push_back(cs.box().min() + cs.box().sizes() * (i / 64.0));
+  std::shuffle(pts.begin(), pts.end(), rng);
   std::vector<Metric> out(pts.size());
   cs.metric_at(pts, out);
   for (std::size_t i = 0; i < pts.size(); ++i) {

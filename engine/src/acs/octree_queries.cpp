@@ -107,38 +107,61 @@ void OctreeControlSpace::metric_at(std::span<const Eigen::Vector3d> p, std::span
   }
   // Descend from the deepest cell the point shares with the previous one: in Morton order
   // that is usually the leaf itself or its parent, so most queries cost no descent at all.
+  // Points go in blocks: locate the block's leaves first (the packed child array stays in
+  // cache) and prefetch their cells, then prefetch their corner nodes and the output slots,
+  // then interpolate; the random reads and writes of a block overlap instead of stalling one
+  // after the other (measured 1.3x on random points; a deeper pipeline was slower).
+  constexpr std::size_t kBlock = 32;
   std::array<std::int32_t, acs::kMaxLevels + 1> path{};
+  std::array<std::int32_t, kBlock> leaves{};
   std::int32_t leaf = -1;
   int leaf_level = 0;
   std::uint32_t prev[3] = {0, 0, 0};
-  for (std::size_t j = 0; j < n; ++j) {
-    if (j + 16 < n) __builtin_prefetch(&g[order[j + 16] & 0xffffffffu]);
-    const auto i = static_cast<std::size_t>(order[j] & 0xffffffffu);
-    const Eigen::Vector3d& gi = g[i];
-    std::uint32_t q[3];
-    for (int k = 0; k < 3; ++k) {
-      const auto c = static_cast<std::uint32_t>(gi(k));
-      q[k] = c < d.extent[k] ? c : d.extent[k] - 1;
-    }
-    const std::uint32_t diff = (q[0] ^ prev[0]) | (q[1] ^ prev[1]) | (q[2] ^ prev[2]);
-    if (leaf < 0 || (diff >> (acs::kMaxLevels - leaf_level)) != 0) {
-      int level = 0;
-      std::int32_t start;
-      if (leaf < 0 || (diff >> acs::kMaxLevels) != 0) {
-        start = d.root_of(q[0], q[1], q[2]);
-        path[0] = start;
-      } else {
-        // Highest differing bit b: the octant choices above level 14 - b are shared.
-        level = acs::kMaxLevels - std::bit_width(diff);
-        start = path[level];
+  for (std::size_t j0 = 0; j0 < n; j0 += kBlock) {
+    const std::size_t m = std::min(kBlock, n - j0);
+    for (std::size_t b = 0; b < m; ++b) {
+      const std::size_t j = j0 + b;
+      if (j + kBlock < n) __builtin_prefetch(&g[order[j + kBlock] & 0xffffffffu]);
+      const Eigen::Vector3d& gi = g[order[j] & 0xffffffffu];
+      std::uint32_t q[3];
+      for (int k = 0; k < 3; ++k) {
+        const auto c = static_cast<std::uint32_t>(gi(k));
+        q[k] = c < d.extent[k] ? c : d.extent[k] - 1;
       }
-      leaf = d.descend(start, level, q[0], q[1], q[2], path.data());
-      leaf_level = level;
+      const std::uint32_t diff = (q[0] ^ prev[0]) | (q[1] ^ prev[1]) | (q[2] ^ prev[2]);
+      if (leaf < 0 || (diff >> (acs::kMaxLevels - leaf_level)) != 0) {
+        int level = 0;
+        std::int32_t start;
+        if (leaf < 0 || (diff >> acs::kMaxLevels) != 0) {
+          start = d.root_of(q[0], q[1], q[2]);
+          path[0] = start;
+        } else {
+          // Highest differing bit b: the octant choices above level 14 - b are shared.
+          level = acs::kMaxLevels - std::bit_width(diff);
+          start = path[level];
+        }
+        leaf = d.descend(start, level, q[0], q[1], q[2], path.data());
+        leaf_level = level;
+        __builtin_prefetch(&d.cells[leaf]);
+      }
+      prev[0] = q[0];
+      prev[1] = q[1];
+      prev[2] = q[2];
+      leaves[b] = leaf;
     }
-    prev[0] = q[0];
-    prev[1] = q[1];
-    prev[2] = q[2];
-    out[i] = Metric::from_length_form(d.value_in_leaf(leaf, gi));
+    for (std::size_t b = 0; b < m; ++b) {
+      __builtin_prefetch(&out[order[j0 + b] & 0xffffffffu], 1);
+      if (b > 0 && leaves[b] == leaves[b - 1]) continue;
+      for (std::int32_t nd : d.cells[leaves[b]].corner) {
+        const char* t = reinterpret_cast<const char*>(d.t[nd].data());
+        __builtin_prefetch(t);
+        __builtin_prefetch(t + sizeof(Eigen::Matrix3d) - 1);
+      }
+    }
+    for (std::size_t b = 0; b < m; ++b) {
+      const auto i = static_cast<std::size_t>(order[j0 + b] & 0xffffffffu);
+      out[i] = Metric::from_length_form(d.value_in_leaf(leaves[b], g[i]));
+    }
   }
 }
 
