@@ -25,7 +25,18 @@ OctreeControlSpace::OctreeControlSpace(OctreeControlSpace&&) noexcept = default;
 OctreeControlSpace& OctreeControlSpace::operator=(OctreeControlSpace&&) noexcept = default;
 
 OctreeControlSpace OctreeControlSpace::clone() const {
-  return OctreeControlSpace(std::make_unique<acs::OctreeData>(*d_));
+  auto copy = std::make_unique<acs::OctreeData>(*d_);
+  // A copied vector holds exactly its size; give the copy the original's spare capacity so
+  // that its first update grows like the original's would, not by reallocating every array.
+  const acs::OctreeData& o = *d_;
+  copy->cells.reserve(o.cells.capacity());
+  copy->child.reserve(o.child.capacity());
+  copy->subdiv.reserve(o.subdiv.capacity());
+  copy->t.reserve(o.t.capacity());
+  copy->key.reserve(o.key.capacity());
+  copy->hmin.reserve(o.hmin.capacity());
+  copy->hmax.reserve(o.hmax.capacity());
+  return OctreeControlSpace(std::move(copy));
 }
 
 ControlSpaceUpdateReport OctreeControlSpace::build(std::span<const MetricSource> sources,
@@ -116,16 +127,20 @@ void OctreeControlSpace::for_each_node(
   }
 }
 
-const ControlSpaceParameters& OctreeControlSpace::parameters() const { return d_->params; }
-const Eigen::AlignedBox3d& OctreeControlSpace::box() const { return d_->box; }
-std::array<int, 3> OctreeControlSpace::root_grid() const { return d_->roots; }
+const ControlSpaceParameters& OctreeControlSpace::parameters() const {
+  return d_->params;
+}
+const Eigen::AlignedBox3d& OctreeControlSpace::box() const {
+  return d_->box;
+}
+std::array<int, 3> OctreeControlSpace::root_grid() const {
+  return d_->roots;
+}
 
 std::vector<OctreeControlSpace::NodeEdge> OctreeControlSpace::node_edges() const {
   const acs::OctreeData& d = *d_;
   std::vector<std::array<std::int64_t, 2>> e;
-  auto add = [&](std::int64_t a, std::int64_t b) {
-    e.push_back({std::min(a, b), std::max(a, b)});
-  };
+  auto add = [&](std::int64_t a, std::int64_t b) { e.push_back({std::min(a, b), std::max(a, b)}); };
   for (const acs::Cell& c : d.cells) {
     if (c.first_child >= 0) continue;
     for (int i = 0; i < 8; ++i) {
@@ -161,6 +176,8 @@ std::vector<OctreeControlSpace::NodeEdge> OctreeControlSpace::node_edges() const
   return out;
 }
 
-bool OctreeControlSpace::is_balanced() const { return d_->balanced(); }
+bool OctreeControlSpace::is_balanced() const {
+  return d_->balanced();
+}
 
 }  // namespace acsmesh
