@@ -2,6 +2,7 @@
 client and prints what must survive a restart as JSON, so the scripts can compare before/after.
 
 Usage: checkpoint_client.py ADDR TOKEN CMD ID|MESH [DEADLINE]   (TOKEN "-" = none)
+  ACSMESH_RETRY_NOT_FOUND=0 in the environment turns the client's NOT_FOUND retry off.
   setup MESH  create, upload, build, add a source, remesh; prints the session id
   empty       create a session with parameters only; prints its id
   snapshot ID versions, parameters, metric at fixed points, control-space and result digests
@@ -11,6 +12,7 @@ Usage: checkpoint_client.py ADDR TOKEN CMD ID|MESH [DEADLINE]   (TOKEN "-" = non
 """
 import hashlib
 import json
+import os
 import sys
 
 import grpc
@@ -21,7 +23,8 @@ from acsmesh_client import pb
 addr, token, cmd = sys.argv[1:4]
 arg = sys.argv[4] if len(sys.argv) > 4 else ""
 deadline = float(sys.argv[5]) if len(sys.argv) > 5 else 300.0
-c = acsmesh_client.Client(addr, token=None if token == "-" else token, deadline=deadline)
+c = acsmesh_client.Client(addr, token=None if token == "-" else token, deadline=deadline,
+                          retry_not_found=os.environ.get("ACSMESH_RETRY_NOT_FOUND", "1") != "0")
 POINTS = [x * 0.05 for x in range(-9, 10)]
 POINTS = [v for i in range(len(POINTS)) for v in (POINTS[i], POINTS[-1 - i], 0.3 * POINTS[i])]
 

@@ -3,7 +3,8 @@
 # made on A is found by B after A is killed (-9), with the same control space (QueryMetric
 # results equal) and the same Remesh result; only its owner's token finds it; a change on one
 # replica is seen by the other; the session's lock keeps a call out while another holds it;
-# a close on one replica is a NOT_FOUND on the other.
+# a close on one replica is a NOT_FOUND on the other; a CreateSession proposing the id of a
+# session that lives only in the shared directory is ALREADY_EXISTS and changes none of its files.
 # Usage: service_checkpoint_replicas_test.sh ACSMESH_BINARY TEST_DATA_DIR
 source "$(dirname "$0")/harness.bash" "$@"
 source "$(dirname "$0")/service_harness.bash"
@@ -48,6 +49,38 @@ drive "$c" $alice snapshot "$s" >"$tmp/on_c.json"
 drive "$b" $alice snapshot "$s" >"$tmp/on_b2.json"
 check "B sees the replacement's change (same metric)" same "$tmp/on_c.json" "$tmp/on_b2.json"
 check "B reloaded it" grep -q "reloaded session $s" "$tmp/server.log"
+
+# A CreateSession on B proposing (x-session-id) the id of a session that B does not hold but
+# the shared directory does (made on C; by the same token or another) is ALREADY_EXISTS, and
+# the session's files are left as they were.
+s3=$(drive "$c" $alice empty)
+drive "$c" $alice snapshot "$s3" >"$tmp/s3_before.json"
+sums() { (cd "$state/$s3" && sha256sum -- * | sort); }
+sums >"$tmp/s3_sums_before.txt"
+propose() {  # propose ADDR TOKEN ID: the status code name of a CreateSession proposing ID
+  "$py" -c "
+import sys, grpc, acsmesh_client
+from acsmesh_client import pb
+c = acsmesh_client.Client(sys.argv[1], token=sys.argv[2])
+try:
+    r = c.stub.CreateSession(pb.CreateSessionRequest(parameters=pb.SessionParameters(gradation=2.5)),
+                             metadata=c._md(sys.argv[3]), timeout=30)
+    print('OK', r.id)
+except grpc.RpcError as e:
+    print(e.code().name, e.details())" "$@"
+}
+propose "$b" $bob "$s3" >"$tmp/p_bob.txt"
+propose "$b" $alice "$s3" >"$tmp/p_alice.txt"
+cat "$tmp/p_bob.txt" "$tmp/p_alice.txt"
+check "another token proposes an id only in the directory: ALREADY_EXISTS" grep -q "^ALREADY_EXISTS .*$s3" "$tmp/p_bob.txt"
+check "the owner proposes it on another replica: ALREADY_EXISTS" grep -q "^ALREADY_EXISTS" "$tmp/p_alice.txt"
+sums >"$tmp/s3_sums_after.txt"
+check "the existing session's files are unchanged (SHA-256 of each)" cmp -s "$tmp/s3_sums_before.txt" "$tmp/s3_sums_after.txt"
+check "no temporary entry left in the directory" test -z "$(find "$state" -maxdepth 1 -name '.tmp-*')"
+drive "$b" $bob get "$s3" >"$tmp/g3.txt" 2>/dev/null
+check "the refused create left nothing for the other token on B" grep -qx NOT_FOUND "$tmp/g3.txt"
+drive "$b" $alice snapshot "$s3" >"$tmp/s3_b.json"
+check "the owner finds the original session on B (its parameters)" same "$tmp/s3_before.json" "$tmp/s3_b.json"
 
 # While something holds the session's lock no replica runs a call on it.
 "$py" -c "
