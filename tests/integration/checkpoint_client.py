@@ -2,7 +2,8 @@
 client and prints what must survive a restart as JSON, so the scripts can compare before/after.
 
 Usage: checkpoint_client.py ADDR TOKEN CMD ID|MESH [DEADLINE]   (TOKEN "-" = none)
-  ACSMESH_RETRY_NOT_FOUND=0 in the environment turns the client's NOT_FOUND retry off.
+  ACSMESH_RETRY_NOT_FOUND=0 in the environment turns the client's NOT_FOUND retry off;
+  ACSMESH_MAX_ATTEMPTS=1 its UNAVAILABLE retry of idempotent calls.
   setup MESH  create, upload, build, add a source, remesh; prints the session id
   empty       create a session with parameters only; prints its id
   snapshot ID versions, parameters, metric at fixed points, control-space and result digests
@@ -24,7 +25,8 @@ addr, token, cmd = sys.argv[1:4]
 arg = sys.argv[4] if len(sys.argv) > 4 else ""
 deadline = float(sys.argv[5]) if len(sys.argv) > 5 else 300.0
 c = acsmesh_client.Client(addr, token=None if token == "-" else token, deadline=deadline,
-                          retry_not_found=os.environ.get("ACSMESH_RETRY_NOT_FOUND", "1") != "0")
+                          retry_not_found=os.environ.get("ACSMESH_RETRY_NOT_FOUND", "1") != "0",
+                          max_attempts=int(os.environ.get("ACSMESH_MAX_ATTEMPTS", "4")))
 POINTS = [x * 0.05 for x in range(-9, 10)]
 POINTS = [v for i in range(len(POINTS)) for v in (POINTS[i], POINTS[-1 - i], 0.3 * POINTS[i])]
 
@@ -64,8 +66,7 @@ try:
     elif cmd == "empty":
         print(c.create_session(gradation=1.6, h_max_relative=0.05).id)
     elif cmd == "snapshot":
-        g = c.stub.GetSession(pb.GetSessionRequest(session_id=arg), metadata=c._md(arg),
-                              timeout=deadline)
+        g = c.get_session(arg)
         out = {"mesh_version": g.mesh_version, "control_space_version": g.control_space_version,
                "result_version": g.result_version, "has_mesh": g.has_mesh,
                "stale": g.control_space_stale, "gradation": g.parameters.gradation,
@@ -83,8 +84,7 @@ try:
     elif cmd == "remesh":
         print(json.dumps(remesh(arg), sort_keys=True))
     elif cmd == "get":
-        print(c.stub.GetSession(pb.GetSessionRequest(session_id=arg), metadata=c._md(arg),
-                                timeout=deadline).id)
+        print(c.get_session(arg).id)
     else:
         sys.exit("unknown command " + cmd)
 except grpc.RpcError as e:

@@ -44,17 +44,18 @@ held=$(backend_of "$s")
 check "every call on one replica ($held)" grep -qxE '[1-3]' <<<"$held"
 
 # -- kill -9 its replica; the first call after it --------------------------------------------
+bad_gateway() { grep -c '" 502 ' "$tmp/nginx/access.log"; }
 kill_backend "$held"
-ACSMESH_RETRY_NOT_FOUND=0 drive get "$s" >"$tmp/first.txt" 2>"$tmp/first.err"
-first=$(cat "$tmp/first.txt")
-echo "first call after the kill, NOT_FOUND retry off: $first ($(cat "$tmp/first.err"))"
+ACSMESH_RETRY_NOT_FOUND=0 ACSMESH_MAX_ATTEMPTS=1 drive get "$s" >"$tmp/first.txt" 2>"$tmp/first.err"
+echo "first call after the kill, client retries off: $(tail -1 "$tmp/first.err")"
 # nginx got connection refused from the dead replica and (grpc_next_upstream off) answered 502
-# itself, which gRPC maps to UNAVAILABLE; or, if its upstream connections had already seen the
-# close, it rehashed at once and the call succeeded on a live replica. Never a NOT_FOUND.
-check "first call: UNAVAILABLE from nginx or already on a live replica" \
-  grep -qxE "UNAVAILABLE|$s" "$tmp/first.txt"
-check "the dead replica is marked down in nginx's log" \
-  grep -qE "connect\(\) failed|upstream prematurely closed|no live upstreams" "$tmp/nginx/error.log"
+# itself, which gRPC maps to UNAVAILABLE; it marks the replica down (max_fails=1) for
+# fail_timeout=10s and hashes the next calls to the next replica on the ring.
+check "first call after the kill, retries off: UNAVAILABLE (nginx's 502)" grep -qx UNAVAILABLE "$tmp/first.txt"
+check "nginx logged the 502" test "$(bad_gateway)" -eq 1
+ACSMESH_RETRY_NOT_FOUND=0 ACSMESH_MAX_ATTEMPTS=1 drive get "$s" >"$tmp/second.txt" 2>&1
+check "the next call, retries still off, is OK: the live replica loads the session (no NOT_FOUND)" \
+  grep -qx "$s" "$tmp/second.txt"
 
 # -- the same clients again: resumed from the shared state directory -------------------------
 drive snapshot "$s" >"$tmp/after.json"
@@ -77,12 +78,25 @@ check "a new Remesh gives the same result" \
 v=$(drive add "$s")
 check "the session takes changes on its new replica (control space version 3)" test "$v" = 3
 
+# -- the dead replica's down mark runs out after fail_timeout (10 s): nginx tries it again for
+# one call, which gets 502 again; the Python client's UNAVAILABLE retry hides it.
+sleep 11
+before_502=$(bad_gateway)
+drive snapshot "$s" >"$tmp/after_timeout.json"
+check "after fail_timeout: the Python client's first call hit the dead replica (a 502)" \
+  test "$(bad_gateway)" -eq $((before_502 + 1))
+check "... and its retry went on: the snapshot has the change (control space version 3)" \
+  test "$(field "$tmp/after_timeout.json" control_space_version)" = 3
+
 # -- second failover, right after a change: the change is not lost ---------------------------
 drive snapshot "$s" >"$tmp/before2.json"
 kill_backend "$new"
+before_502=$(bad_gateway)
 cli session get "$s" >"$tmp/get2.json" 2>"$tmp/get2.err"
-check "C++ CLI right after the second kill: its UNAVAILABLE retry finds the session" \
-  test "$(json "$tmp/get2.json" "j.get('control_space_version')")" = 3
+check "C++ CLI right after the second kill: exit 0" test $? -eq 0
+check "... its first try got nginx's 502" test "$(bad_gateway)" -eq $((before_502 + 1))
+check "... and its UNAVAILABLE retry found the session on the last replica" \
+  grep -q '"control_space_version": *"\?3' "$tmp/get2.json"
 drive snapshot "$s" >"$tmp/after2.json"
 check "second failover: the change made on the second replica is there" \
   same "$tmp/before2.json" "$tmp/after2.json"

@@ -30,7 +30,7 @@ for round in 1 2; do
   loader=$!
   # A random moment once the load runs (at least 10 acknowledged changes in this round).
   for _ in $(seq 400); do
-    [ "$(grep -c '^ack' "$tmp/load.json.log" 2>/dev/null)" -ge $((base + 16)) ] && break
+    [ "$(cat "$tmp/load.json.log" 2>/dev/null | grep -c '^ack')" -ge $((base + 16)) ] && break
     sleep 0.05
   done
   sleep "0.$((RANDOM % 10))$((RANDOM % 10))"
@@ -65,17 +65,19 @@ drive snapshot "$s" >"$tmp/full_before.json"
 (cd "$state/$s" && sha256sum -- * | sort) >"$tmp/full_sums_before.txt"
 dd if=/dev/zero of="$fs/filler" bs=64k 2>/dev/null  # until ENOSPC
 check "(b) the filesystem is full" test "$(df --output=avail -B1 "$fs" | tail -1)" -lt 4096
-expect_write_failure() {  # NAME CMD...: the call fails with INTERNAL/RESOURCE_EXHAUSTED naming the dir
+expect_write_failure() {  # CALL CMD...: the call fails with INTERNAL/RESOURCE_EXHAUSTED naming the dir
+  local call=$1
+  shift
   "$@" >"$tmp/w.out" 2>"$tmp/w.err"
   local rc=$?
-  echo "$1 $2 on a full disk: $(tail -1 "$tmp/w.err")"
-  check "(b) $2: fails" test $rc -ne 0
-  check "(b) $2: INTERNAL or RESOURCE_EXHAUSTED naming the state directory" \
+  echo "$call on a full disk: $(tail -1 "$tmp/w.err")"
+  check "(b) $call: fails" test $rc -ne 0
+  check "(b) $call: INTERNAL or RESOURCE_EXHAUSTED naming the state directory" \
     grep -qE "(INTERNAL|RESOURCE_EXHAUSTED).*$state" "$tmp/w.err"
 }
-expect_write_failure drive add "$s"
-expect_write_failure "$bin" session create --server "$addr" --id-only
-expect_write_failure "$bin" upload "$s" "$data/suzanne.obj" --server "$addr"
+expect_write_failure AddMetricSources drive add "$s"
+expect_write_failure CreateSession "$bin" session create --server "$addr" --id-only
+expect_write_failure UploadMesh "$bin" upload "$s" "$data/suzanne.obj" --server "$addr"
 "$bin" session get "$s" --server "$addr" >/dev/null
 check "(b) a call that writes nothing still works" test $? -eq 0
 check "(b) the session's durable files are unchanged" \

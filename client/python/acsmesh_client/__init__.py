@@ -3,6 +3,7 @@
 The protocol modules (acsmesh.v1.remesher_pb2, *_pb2_grpc) are generated from proto/ at build
 time into build/python; put that folder and client/python on PYTHONPATH.
 """
+import random
 import secrets
 import time
 import zlib
@@ -23,16 +24,21 @@ class Client:
     later calls. Session calls that get NOT_FOUND are tried once more after retry_delay seconds:
     after a failover the session's new replica loads it from the shared state directory
     (docs/deployment.md). NOT_FOUND means the call did nothing, so repeating it is safe.
+    Idempotent calls (GetSession, QueryMetric, DownloadMesh) are also tried up to
+    max_attempts times while they get UNAVAILABLE, with exponential backoff from retry_delay, as
+    the C++ client does: behind nginx the first call routed to a replica that just died is
+    answered 502 (UNAVAILABLE) by nginx itself, and the next one goes to a live replica.
     """
 
     def __init__(self, target, token=None, deadline=120.0, retry_not_found=True,
-                 retry_delay=0.1):
+                 retry_delay=0.1, max_attempts=4):
         self.channel = grpc.insecure_channel(target)
         self.stub = pb_grpc.RemesherStub(self.channel)
         self.token = token
         self.deadline = deadline
         self.retry_not_found = retry_not_found
         self.retry_delay = retry_delay
+        self.max_attempts = max_attempts
 
     def _again_if_not_found(self, session_id, attempt):
         """attempt() once, and once more if it fails with NOT_FOUND."""
@@ -43,6 +49,18 @@ class Client:
                 raise
         time.sleep(self.retry_delay)
         return attempt()
+
+    def _idempotent(self, session_id, attempt):
+        """_again_if_not_found(attempt), tried again while it fails with UNAVAILABLE."""
+        backoff = self.retry_delay
+        for n in range(1, self.max_attempts + 1):
+            try:
+                return self._again_if_not_found(session_id, attempt)
+            except grpc.RpcError as e:
+                if e.code() != grpc.StatusCode.UNAVAILABLE or n >= self.max_attempts:
+                    raise
+            time.sleep(backoff * random.uniform(0.5, 1.5))
+            backoff *= 2
 
     def _md(self, session_id=None):
         md = []
@@ -60,7 +78,7 @@ class Client:
 
     def get_session(self, session_id):
         req = pb.GetSessionRequest(session_id=session_id)
-        return self._again_if_not_found(session_id, lambda: self.stub.GetSession(
+        return self._idempotent(session_id, lambda: self.stub.GetSession(
             req, metadata=self._md(session_id), timeout=self.deadline))
 
     def upload(self, session_id, data, fmt=pb.MESH_FORMAT_UNSPECIFIED, chunk=CHUNK):
@@ -89,7 +107,7 @@ class Client:
 
     def query(self, session_id, points, frames=False):
         req = pb.QueryMetricRequest(session_id=session_id, points=points, include_frames=frames)
-        return self._again_if_not_found(session_id, lambda: self.stub.QueryMetric(
+        return self._idempotent(session_id, lambda: self.stub.QueryMetric(
             req, metadata=self._md(session_id), timeout=self.deadline))
 
     def remesh(self, session_id, **options):
@@ -108,7 +126,7 @@ class Client:
         """The mesh bytes, size and CRC-32 checked."""
         req = pb.DownloadMeshRequest(session_id=session_id, which=which, format=fmt)
         data, total, crc = b"", 0, 0
-        chunks = self._again_if_not_found(session_id, lambda: list(self.stub.DownloadMesh(
+        chunks = self._idempotent(session_id, lambda: list(self.stub.DownloadMesh(
             req, metadata=self._md(session_id), timeout=self.deadline)))
         for c in chunks:
             if c.offset == 0:
