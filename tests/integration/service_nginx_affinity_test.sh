@@ -4,7 +4,7 @@
 # its CreateSession included, reaches one replica; sessions spread over the replicas; without
 # the x-session-id metadata calls land by chance (so the header is what routes); uploads over
 # nginx's default body size and a streamed Remesh pass; clients try a session call once more on
-# NOT_FOUND. Failover cases (with a shared --state-dir) go at the end: see the note there.
+# NOT_FOUND. Failover: service_nginx_failover_test.sh.
 # Usage: service_nginx_affinity_test.sh ACSMESH_BINARY TEST_DATA_DIR
 source "$(dirname "$0")/harness.bash" "$@"
 source "$(dirname "$0")/service_harness.bash"
@@ -147,8 +147,5 @@ cat "$tmp/propose.txt"
 check "proposed ids: used, ALREADY_EXISTS when taken, INVALID_ARGUMENT when malformed" \
   grep -q "proposals ok" "$tmp/propose.txt"
 
-# Failover cases (need --state-dir, added after merging): set backend_flags=(--state-dir
-# "$tmp/state") before the start_backend lines above, then e.g. create a session, find its
-# replica with backend_of, stop_backend it, and check that the next session call (the client
-# retries once on NOT_FOUND) succeeds on another replica: backend_of lists two replicas.
+# Failover cases (a shared --state-dir, kill -9 of a replica): service_nginx_failover_test.sh.
 finish
