@@ -30,7 +30,7 @@ void log_event(const std::string& event, const std::string& message, bool warnin
   const auto lvl = warning ? spdlog::level::warn : spdlog::level::info;
   if (g_json) {
     nlohmann::json j = {{"event", event}, {"message", message}};
-    std::string body = j.dump();
+    std::string body = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);  // never throws on bad UTF-8
     spdlog::log(lvl, "{}", body.substr(1, body.size() - 2));
   } else {
     spdlog::log(lvl, "{} {}", event, message);
@@ -47,7 +47,7 @@ void CallRecord::finish(const grpc::Status& status) const {
                         {"bytes_in", bytes_in},    {"bytes_out", bytes_out},
                         {"ms", ms},                {"status", code_name(status.error_code())},
                         {"message", status.error_message()}};
-    std::string body = j.dump();
+    std::string body = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);  // never throws on bad UTF-8
     spdlog::log(lvl, "{}", body.substr(1, body.size() - 2));
   } else {
     spdlog::log(lvl, "call method={} session={} owner={} bytes_in={} bytes_out={} ms={:.2f} status={}{}",

@@ -123,10 +123,15 @@ EngineOptions engine_options(const v1::SessionParameters& p, double diagonal, in
   } else if (p.h_max_relative() > 0) {
     s.h_max = p.h_max_relative() * diagonal;
   }
-  if (p.curvature_ratio() > 0) s.gamma_c = p.curvature_ratio();
   if (p.max_anisotropy() > 0) s.gamma_a = p.max_anisotropy();
   s.chord_tolerance = p.chord_tolerance() > 0 ? p.chord_tolerance()
                                               : p.chord_tolerance_relative() * diagonal;
+  // As the CLI: with a tolerance and no γc, the tolerance drives the sizes.
+  if (p.curvature_ratio() > 0) {
+    s.gamma_c = p.curvature_ratio();
+  } else if (s.chord_tolerance > 0) {
+    s.gamma_c = kHausdorffModeCurvatureRatio;
+  }
   o.sources.threads = threads;
   o.control_space.h_min = s.h_min;
   o.control_space.h_max = s.h_max;

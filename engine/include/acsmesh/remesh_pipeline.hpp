@@ -45,6 +45,14 @@ struct PipelineParameters {
   void validate() const;
 };
 
+// γc used when a Hausdorff tolerance is set and γc is not: the tolerance then sets the sizes and
+// γc only bounds the arc an edge spans (about 29°).
+inline constexpr double kHausdorffModeCurvatureRatio = 0.5;
+// Share of the Hausdorff tolerance the chord bound of the sizes uses: a triangle's centre lies
+// farther from the surface than its edges' midpoints (κh²/6 against κh²/8), and edges up to √2
+// in the metric are kept, so sizing to the full tolerance overshoots it.
+inline constexpr double kChordShareOfTolerance = 0.65;
+
 // Stages in the order they run; names as reported in progress events and stage times.
 enum class PipelineStage {
   kPrepare,

@@ -124,7 +124,7 @@ BuiltControlSpace build_octree_control_space(const PreparedMesh& prepared,
   so.sizing.h_max = p.h_max * d;
   so.sizing.gamma_c = p.curvature_ratio;
   so.sizing.gamma_a = p.max_anisotropy;
-  so.sizing.chord_tolerance = p.hausdorff * d;
+  so.sizing.chord_tolerance = kChordShareOfTolerance * p.hausdorff * d;
   so.neighbourhood.layers = p.layers;
   so.reuse = p.reuse;
   so.threads = p.threads;
