@@ -105,12 +105,9 @@ void register_remesh_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--h-max", p.h_max, "Largest edge length, relative to D")
       ->default_val(p.h_max)
       ->check(CLI::Range(1e-9, 10.0));
-  CLI::Option* curvature_ratio =
-      cmd->add_option("--curvature-ratio", p.curvature_ratio,
-                      "γc: edge length per curvature radius (with --hausdorff: default " +
-                          std::to_string(kHausdorffModeCurvatureRatio).substr(0, 3) + ")")
-          ->default_val(p.curvature_ratio)
-          ->check(CLI::Range(1e-4, 100.0));
+  cmd->add_option("--curvature-ratio", p.curvature_ratio,
+                  "γc: edge length per curvature radius (default 0.15, or 0.5 with --hausdorff)")
+      ->check(CLI::Range(1e-4, 100.0));
   cmd->add_option("--max-anisotropy", p.max_anisotropy, "γa: largest size ratio in one metric")
       ->default_val(p.max_anisotropy)
       ->check(CLI::Range(1.0, 1e4));
@@ -162,14 +159,7 @@ void register_remesh_command(CLI::App& app, int& exit_code) {
       ->capture_default_str()
       ->check(CLI::Range(0.001, 1e6));
 #endif
-  cmd->callback([args, curvature_ratio, &exit_code] {
-    // A stated tolerance drives the sizing: the paper's γc then only keeps edges from spanning
-    // too wide an arc (docs/decisions/0004-hausdorff-mode-sizing.md).
-    if (args->p.hausdorff > 0 && curvature_ratio->count() == 0) {
-      args->p.curvature_ratio = kHausdorffModeCurvatureRatio;
-    }
-    exit_code = run_remesh(*args);
-  });
+  cmd->callback([args, &exit_code] { exit_code = run_remesh(*args); });
 }
 
 }  // namespace acsmesh::cli

@@ -21,15 +21,26 @@
 
 namespace acsmesh {
 
+// γc used when a Hausdorff tolerance is set and γc is not: the tolerance then sets the sizes and
+// γc only bounds the arc an edge spans (about 29°).
+inline constexpr double kHausdorffModeCurvatureRatio = 0.5;
+// Share of the Hausdorff tolerance that the chord bound of the sizes and the remesher's guard
+// aim for: both look at vertices and edge midpoints, while a triangle's centre lies farther from
+// the surface (κh²/6 against κh²/8 for an edge) and edges up to √2 in the metric are kept, so
+// aiming at the full tolerance overshoots it.
+inline constexpr double kToleranceShare = 0.65;
+
 // Every parameter of the paper plus the Hausdorff tolerance. Lengths marked "× D" are relative
 // to the bounding-box diagonal D of the prepared input.
 struct PipelineParameters {
-  double h_min = 1e-4;            // × D: smallest requested edge length
-  double h_max = 0.5;             // × D: largest requested edge length
-  double curvature_ratio = 0.15;  // γc: edge length per curvature radius
-  double max_anisotropy = 2.0;    // γa: largest ratio of sizes in one metric
-  double gradation = 2.0;         // β: size ratio per unit metric length
-  int layers = 2;                 // rings of faces around a face for its quadric fit
+  double h_min = 1e-4;  // × D: smallest requested edge length
+  double h_max = 0.5;   // × D: largest requested edge length
+  // γc: edge length per curvature radius; 0 = automatic: 0.15 (the paper's), or
+  // kHausdorffModeCurvatureRatio when a Hausdorff tolerance is set.
+  double curvature_ratio = 0.0;
+  double max_anisotropy = 2.0;  // γa: largest ratio of sizes in one metric
+  double gradation = 2.0;       // β: size ratio per unit metric length
+  int layers = 2;               // rings of faces around a face for its quadric fit
   double sharp_angle_degrees = 60.0;
   BuildMethod method = BuildMethod::kIntersection;
   ReuseMode reuse = ReuseMode::kFaceOnly;
@@ -41,17 +52,12 @@ struct PipelineParameters {
   QualityOptions quality;
   int threads = 0;  // 0 = every available core; the output does not depend on it
 
+  // γc after the automatic rule.
+  double effective_curvature_ratio() const;
+
   // Throws InputError(kInvalidParameter) naming the parameter.
   void validate() const;
 };
-
-// γc used when a Hausdorff tolerance is set and γc is not: the tolerance then sets the sizes and
-// γc only bounds the arc an edge spans (about 29°).
-inline constexpr double kHausdorffModeCurvatureRatio = 0.5;
-// Share of the Hausdorff tolerance the chord bound of the sizes uses: a triangle's centre lies
-// farther from the surface than its edges' midpoints (κh²/6 against κh²/8), and edges up to √2
-// in the metric are kept, so sizing to the full tolerance overshoots it.
-inline constexpr double kChordShareOfTolerance = 0.65;
 
 // Stages in the order they run; names as reported in progress events and stage times.
 enum class PipelineStage {

@@ -76,11 +76,16 @@ void count_features(const PreparedMesh& prepared, const RemeshResult& result,
 
 }  // namespace
 
+double PipelineParameters::effective_curvature_ratio() const {
+  if (curvature_ratio > 0.0) return curvature_ratio;
+  return hausdorff > 0.0 ? kHausdorffModeCurvatureRatio : 0.15;
+}
+
 void PipelineParameters::validate() const {
   if (!finite_in(h_min, 1e-9, 10.0)) bad_parameter("h_min", "must be in [1e-9, 10] × D");
   if (!finite_in(h_max, h_min, 10.0)) bad_parameter("h_max", "must be in [h_min, 10] × D");
-  if (!finite_in(curvature_ratio, 1e-4, 100.0))
-    bad_parameter("curvature_ratio", "must be in [1e-4, 100]");
+  if (curvature_ratio != 0.0 && !finite_in(curvature_ratio, 1e-4, 100.0))
+    bad_parameter("curvature_ratio", "must be in [1e-4, 100] (0 = automatic)");
   if (!finite_in(max_anisotropy, 1.0, 1e4)) bad_parameter("max_anisotropy", "must be in [1, 1e4]");
   if (!finite_in(gradation, 1.0001, 1e3)) bad_parameter("gradation", "must be in [1.0001, 1000]");
   if (layers < 1 || layers > 8) bad_parameter("layers", "must be in [1, 8]");
@@ -122,9 +127,9 @@ BuiltControlSpace build_octree_control_space(const PreparedMesh& prepared,
   SourceGenerationOptions so = SourceGenerationOptions::for_diagonal(d);
   so.sizing.h_min = p.h_min * d;
   so.sizing.h_max = p.h_max * d;
-  so.sizing.gamma_c = p.curvature_ratio;
+  so.sizing.gamma_c = p.effective_curvature_ratio();
   so.sizing.gamma_a = p.max_anisotropy;
-  so.sizing.chord_tolerance = kChordShareOfTolerance * p.hausdorff * d;
+  so.sizing.chord_tolerance = kToleranceShare * p.hausdorff * d;
   so.neighbourhood.layers = p.layers;
   so.reuse = p.reuse;
   so.threads = p.threads;
@@ -173,7 +178,7 @@ RemeshOutcome remesh_with_control_space(const PreparedMesh& prepared,
 
   t0 = Clock::now();
   RemeshParameters rp = p.remesh;
-  if (p.hausdorff > 0.0) rp.hausdorff_tolerance = p.hausdorff * prepared.diagonal;
+  if (p.hausdorff > 0.0) rp.hausdorff_tolerance = kToleranceShare * p.hausdorff * prepared.diagonal;
   out.result = remesh(start, reference, control_space, rp, [&](double fraction) {
     return !progress || progress(PipelineStage::kRemesh, fraction);
   });
