@@ -58,6 +58,20 @@ else
   echo "SKIP: bunny.off needs ../shared/data/meshes beside the project"
 fi
 
+# Hausdorff mode: the tolerance drives the sizes (decision 0004): the measured distance stays
+# within it, and fandisk needs fewer triangles than at the paper's γc.
+remesh_and_check fandisk_h "$data/fandisk.off" 1 0 "" --hausdorff 1e-3
+check "fandisk --hausdorff 1e-3: Hausdorff <= 1e-3 D and fewer triangles than by default" \
+  "$py" -c "
+import json, sys
+h, d = (json.load(open('$tmp/%s.json' % k)) for k in ('fandisk_h', 'fandisk'))
+sys.exit(0 if h['hausdorff']['max'] <= 1e-3 and h['triangles'] < d['triangles'] else 1)"
+remesh_and_check fandisk_h_gc "$data/fandisk.off" 1 0 "" --hausdorff 1e-3 --curvature-ratio 0.15
+check "fandisk --hausdorff with an explicit γc keeps it (more triangles than γc 0.5)" "$py" -c "
+import json, sys
+a, b = (json.load(open('$tmp/%s.json' % k))['triangles'] for k in ('fandisk_h_gc', 'fandisk_h'))
+sys.exit(0 if a > b else 1)"
+
 # The cube from a coarse and a fine polygonal input: similar counts, all 8 corners, 12 edges.
 "$bin" generate cube --cells 21 -o "$tmp/cube_coarse.obj" >/dev/null
 "$bin" generate cube --cells 54 -o "$tmp/cube_fine.obj" >/dev/null
