@@ -106,18 +106,25 @@ RemeshResult remesh(const TriangulatedMesh& start, const ReferenceGeometry& refe
   };
   report(0.0);
   for (int pass = 0; pass < params.max_passes; ++pass) {
+    // A report after every operator, not only every pass, so that a cancelled call or a passed
+    // deadline stops within one operator's sweep even on large meshes.
+    auto within_pass = [&](double share) { report((pass + share) / params.max_passes); };
     auto t0 = Clock::now();
     const std::size_t splits = remesh_ops::split_long_edges(s);
     stats.seconds_split += seconds_since(t0);
+    within_pass(0.2);
     t0 = Clock::now();
     const std::size_t collapses = remesh_ops::collapse_short_edges(s);
     stats.seconds_collapse += seconds_since(t0);
+    within_pass(0.4);
     t0 = Clock::now();
     stats.flips += remesh_ops::flip_edges(s);
     stats.seconds_flip += seconds_since(t0);
+    within_pass(0.5);
     t0 = Clock::now();
     for (int k = 0; k < params.smoothing_steps; ++k) {
       stats.smoothing_moves += remesh_ops::smooth_vertices(s);
+      within_pass(0.5 + 0.4 * (k + 1) / params.smoothing_steps);
     }
     stats.seconds_smooth += seconds_since(t0);
     t0 = Clock::now();
