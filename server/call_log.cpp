@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "client_text.hpp"
 #include "service_error.hpp"
 
 namespace acsmesh::server {
@@ -30,7 +31,8 @@ void log_event(const std::string& event, const std::string& message, bool warnin
   const auto lvl = warning ? spdlog::level::warn : spdlog::level::info;
   if (g_json) {
     nlohmann::json j = {{"event", event}, {"message", message}};
-    std::string body = j.dump();
+    // Invalid UTF-8 in a message must not throw out of the call (it would end it UNKNOWN).
+    std::string body = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     spdlog::log(lvl, "{}", body.substr(1, body.size() - 2));
   } else {
     spdlog::log(lvl, "{} {}", event, message);
@@ -42,17 +44,23 @@ void CallRecord::finish(const grpc::Status& status) const {
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   const auto lvl = status.ok() ? spdlog::level::info : spdlog::level::warn;
   if (g_json) {
-    nlohmann::json j = {{"event", "call"},         {"method", method},
-                        {"session", session},      {"owner", owner},
-                        {"bytes_in", bytes_in},    {"bytes_out", bytes_out},
-                        {"ms", ms},                {"status", code_name(status.error_code())},
+    nlohmann::json j = {{"event", "call"},
+                        {"method", method},
+                        {"session", client_text(session)},
+                        {"owner", owner},
+                        {"bytes_in", bytes_in},
+                        {"bytes_out", bytes_out},
+                        {"ms", ms},
+                        {"status", code_name(status.error_code())},
                         {"message", status.error_message()}};
-    std::string body = j.dump();
+    // Invalid UTF-8 in a message must not throw out of the call (it would end it UNKNOWN).
+    std::string body = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     spdlog::log(lvl, "{}", body.substr(1, body.size() - 2));
   } else {
-    spdlog::log(lvl, "call method={} session={} owner={} bytes_in={} bytes_out={} ms={:.2f} status={}{}",
-                method, session.empty() ? "-" : session, owner.empty() ? "-" : owner, bytes_in,
-                bytes_out, ms, code_name(status.error_code()),
+    spdlog::log(lvl,
+                "call method={} session={} owner={} bytes_in={} bytes_out={} ms={:.2f} status={}{}",
+                method, session.empty() ? "-" : client_text(session), owner.empty() ? "-" : owner,
+                bytes_in, bytes_out, ms, code_name(status.error_code()),
                 status.ok() ? "" : " message=\"" + status.error_message() + "\"");
   }
 }

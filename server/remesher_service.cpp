@@ -15,6 +15,7 @@
 #include "acsmesh/mesh_io.hpp"
 #include "acsmesh/remesh_pipeline.hpp"
 #include "acsmesh/source_generation.hpp"
+#include "client_text.hpp"
 #include "service_error.hpp"
 
 namespace acsmesh::server {
@@ -22,6 +23,11 @@ namespace acsmesh::server {
 namespace {
 
 using grpc::StatusCode;
+
+// Draco's encoder allocates about 4 · 2^bits bytes to quantize positions, whatever the mesh
+// (measured: 24 bits +64 MiB, 27 bits +500 MiB, 30 bits +4 GiB). 20 bits (10^-6 of the box,
+// +4 MiB) is the most a call may ask; 0 stays lossless float32.
+constexpr int kMaxDracoPositionBits = 20;
 
 [[noreturn]] void fail(StatusCode code, const std::string& message) {
   throw ServiceError(code, message);
@@ -388,7 +394,7 @@ grpc::Status RemesherService::run(const char* method, grpc::ServerContext* ctx, 
         fail(StatusCode::NOT_FOUND,
              fmt::format("session '{}' not found (unknown, expired, closed or another token's); "
                          "create a new session and upload the mesh again",
-                         rec.session));
+                         client_text(rec.session)));
       }
       ls.session->last_used_ms = to_ms(Clock::now());
       return ls;
@@ -442,7 +448,7 @@ grpc::Status RemesherService::CloseSession(grpc::ServerContext* ctx,
     if (!freed) {
       fail(StatusCode::NOT_FOUND,
            fmt::format("session '{}' not found (unknown, expired, closed or another token's)",
-                       req->session_id()));
+                       client_text(req->session_id())));
     }
     resp->set_freed_bytes(*freed);
     return grpc::Status::OK;
@@ -478,7 +484,18 @@ grpc::Status RemesherService::UploadMesh(grpc::ServerContext* ctx,
     }
     const v1::UploadHeader header = msg.header();
     rec.session = header.session_id();
-    const std::string source = header.file_name().empty() ? "upload" : header.file_name();
+    // The name reaches the readers' messages: bounded and printable (client_text.hpp).
+    const std::string source =
+        header.file_name().empty() ? "upload" : client_text(header.file_name(), 128);
+    // run() checked x-session-id before the header was read; a proxy hashing on it would
+    // route this stream away from the session's server, so check it here too.
+    const auto& md = ctx->client_metadata();
+    if (auto it = md.find("x-session-id");
+        it != md.end() &&
+        std::string_view(it->second.data(), it->second.size()) != header.session_id()) {
+      fail(StatusCode::INVALID_ARGUMENT,
+           "x-session-id metadata differs from the request's session_id (header.session_id)");
+    }
     if (header.total_size() == 0) fail(StatusCode::INVALID_ARGUMENT, "header.total_size is 0");
     if (header.total_size() > config_.max_upload_bytes) {
       fail(StatusCode::RESOURCE_EXHAUSTED,
@@ -595,7 +612,8 @@ grpc::Status RemesherService::SetParameters(grpc::ServerContext* ctx,
       else if (path == "reuse") next.set_reuse(in.reuse());
       else {
         fail(StatusCode::INVALID_ARGUMENT,
-             fmt::format("update_mask path '{}' is not a SessionParameters field", path));
+             fmt::format("update_mask path '{}' is not a SessionParameters field",
+                         client_text(path)));
       }
     }
     validate_parameters(next);
@@ -676,9 +694,40 @@ grpc::Status RemesherService::AddMetricSources(grpc::ServerContext* ctx,
     SessionState& st = ls.state();
     require_control_space(st, /*current=*/true);
     validate_sources(sources, st.control_space->box());
-    const ControlSpaceUpdateReport r = st.control_space->update(sources, !req->skip_smoothing());
-    ++st.control_space_version;
-    store_.charge(*ls.session, session_memory(st));
+    // Refinement allocates before the budget can be charged: cap the cells at what the free
+    // budget holds at the field's current bytes per cell (the charge below stays the exact check).
+    const ControlSpaceStats before = st.control_space->stats();
+    const std::size_t per_cell =
+        std::max<std::size_t>(1, before.bytes / std::max<std::size_t>(1, before.cells));
+    const std::size_t free_bytes = store_.limits().memory_budget -
+                                   std::min(store_.limits().memory_budget, store_.memory_in_use());
+    st.control_space->set_cell_limit(before.cells + free_bytes / per_cell);
+    ControlSpaceUpdateReport r;
+    try {
+      r = st.control_space->update(sources, !req->skip_smoothing());
+      st.control_space->set_cell_limit(0);
+      ++st.control_space_version;
+      store_.charge(*ls.session, session_memory(st));
+    } catch (const InputError& e) {
+      if (e.kind() != InputError::Kind::kTooLarge) throw;
+      st.control_space.reset();  // partly refined: drop it (see below)
+      store_.charge(*ls.session, session_memory(st));
+      fail(StatusCode::RESOURCE_EXHAUSTED,
+           "the sources would grow the control space past the memory budget (--memory-budget); "
+           "the control space was dropped: call BuildControlSpace again and add fewer or coarser "
+           "sources");
+    } catch (const ServiceError&) {
+      // The update cannot be undone cheaply; keeping it would leave memory the budget does not
+      // count (and a "failed" call that changed the field). Drop the field instead.
+      const std::size_t bytes = st.control_space->stats().bytes;
+      st.control_space.reset();
+      store_.charge(*ls.session, session_memory(st));
+      fail(StatusCode::RESOURCE_EXHAUSTED,
+           fmt::format("the sources grew the control space to {} bytes, past the memory budget "
+                       "(--memory-budget); the control space was dropped: call "
+                       "BuildControlSpace again and add fewer or coarser sources",
+                       bytes));
+    }
     resp->set_sources_added(r.sources);
     resp->set_nodes_changed(r.nodes_changed);
     resp->set_nodes_touched(r.nodes_touched);
@@ -753,10 +802,11 @@ grpc::Status RemesherService::Remesh(grpc::ServerContext* ctx, const v1::RemeshR
     if (!v1::MeshFormat_IsValid(options.result_format())) {
       fail(StatusCode::INVALID_ARGUMENT, "options.result_format is an unknown enum value");
     }
-    if (options.draco_position_bits() < 0 || options.draco_position_bits() > 30) {
+    if (options.draco_position_bits() < 0 ||
+        options.draco_position_bits() > kMaxDracoPositionBits) {
       fail(StatusCode::INVALID_ARGUMENT,
-           fmt::format("options.draco_position_bits = {} must be in 0..30",
-                       options.draco_position_bits()));
+           fmt::format("options.draco_position_bits = {} must be in 0..{}",
+                       options.draco_position_bits(), kMaxDracoPositionBits));
     }
     if (options.max_iterations() < 0 || options.max_iterations() > 1000) {
       fail(StatusCode::INVALID_ARGUMENT,
@@ -771,6 +821,9 @@ grpc::Status RemesherService::Remesh(grpc::ServerContext* ctx, const v1::RemeshR
     PipelineParameters p = pipeline_parameters(st.parameters, st.mesh->diagonal,
                                                config_.engine_threads);
     if (options.max_iterations() > 0) p.remesh.max_passes = options.max_iterations();
+    // The result obeys the mesh cap too (≈ 2 faces per vertex): sizes far below the mesh's
+    // scale would otherwise grow it until memory runs out.
+    p.remesh.max_vertices = std::max<std::size_t>(config_.max_mesh_faces / 2, 4);
     const auto interval = std::chrono::milliseconds(
         options.progress_interval_ms() > 0 ? options.progress_interval_ms() : 200);
     auto last_event = std::chrono::steady_clock::now() - interval;
@@ -836,9 +889,10 @@ grpc::Status RemesherService::DownloadMesh(grpc::ServerContext* ctx,
     if (!v1::MeshKind_IsValid(req->which()) || !v1::MeshFormat_IsValid(req->format())) {
       fail(StatusCode::INVALID_ARGUMENT, "which or format is an unknown enum value");
     }
-    if (req->draco_position_bits() < 0 || req->draco_position_bits() > 30) {
+    if (req->draco_position_bits() < 0 || req->draco_position_bits() > kMaxDracoPositionBits) {
       fail(StatusCode::INVALID_ARGUMENT,
-           fmt::format("draco_position_bits = {} must be in 0..30", req->draco_position_bits()));
+           fmt::format("draco_position_bits = {} must be in 0..{}", req->draco_position_bits(),
+                       kMaxDracoPositionBits));
     }
     LockedSession ls = find();
     SessionState& st = ls.state();

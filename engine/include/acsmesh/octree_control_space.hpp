@@ -67,6 +67,10 @@ class OctreeControlSpace final : public ControlSpace {
   // True when every leaf differs by at most one level from every leaf it touches.
   bool is_balanced() const;
 
+  // Caps the cells later updates may create (0 = none): past it, update() throws
+  // InputError(kTooLarge) and leaves a valid but partly refined field (callers discard it).
+  void set_cell_limit(std::size_t max_cells);
+
   // Internal data, for the engine's serializer only.
   const acs::OctreeData& data() const { return *d_; }
 

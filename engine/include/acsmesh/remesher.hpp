@@ -29,6 +29,10 @@ struct RemeshParameters {
   // diagonal) when hausdorff_tolerance is 0, else by hausdorff_tolerance: collapses and smoothing
   // would otherwise cut sharp turns of boundaries that are not corners.
   double feature_chord_relative = 1e-3;
+  // Most vertices the result may reach (0 = no cap). A split pass that would pass it throws
+  // InputError(kTooLarge) before splitting: sizes far below the mesh's scale (a tiny h_max)
+  // would otherwise grow the mesh up to 4x per pass until memory runs out.
+  std::size_t max_vertices = 0;
 
   // Throws InputError(kInvalidParameter, "remesh parameters", <field>) when inconsistent.
   void validate() const;

@@ -48,6 +48,10 @@ ControlSpaceUpdateReport OctreeControlSpace::build(std::span<const MetricSource>
   return r;
 }
 
+void OctreeControlSpace::set_cell_limit(std::size_t max_cells) {
+  d_->max_cells = max_cells;
+}
+
 ControlSpaceUpdateReport OctreeControlSpace::update(std::span<const MetricSource> sources,
                                                     bool smooth) {
   validate_sources(sources, d_->box);  // all first: a bad batch leaves the field unchanged

@@ -52,6 +52,8 @@ struct OctreeData {
   Lattice extent{};                 // roots[i] << kMaxLevels
   Eigen::Vector3d unit;             // physical length of one lattice step per axis
   std::vector<Cell> cells;
+  // Most cells split() may reach (0 = no cap); past it split() throws InputError(kTooLarge).
+  std::size_t max_cells = 0;
   std::vector<Subdivision> subdiv;
   std::vector<Eigen::Matrix3d> t;   // node length forms
   std::vector<std::uint64_t> key;   // node lattice keys

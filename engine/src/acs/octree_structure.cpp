@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "acsmesh/input_error.hpp"
 #include "octree_data.hpp"
 
 namespace acsmesh::acs {
@@ -314,6 +315,12 @@ void OctreeData::refresh_subdivision(std::int32_t leaf) {
 
 std::size_t OctreeData::split(std::int32_t leaf, std::vector<std::int32_t>* created,
                               const std::function<void(std::int32_t)>* on_split) {
+  // A batch of fine sources can split (with 2:1 balance) hundreds of cells per source; the cap
+  // stops it at a cell boundary, before this split changes anything.
+  if (max_cells > 0 && cells.size() + 8 > max_cells) {
+    throw InputError(InputError::Kind::kTooLarge, "control space", "max_cells",
+                     "refining needs more than " + std::to_string(max_cells) + " cells");
+  }
   std::size_t count = 0;
   const int level = cells[leaf].level;
   // 2:1 balance: every leaf touching this one must be at least at its level first.

@@ -53,7 +53,7 @@ class OffReader {
     if (header.valid) {
       if (header.homogeneous) {
         sc_.fail(Kind::kUnknownFormat,
-                 "'" + std::string(tok) + "' (homogeneous or n-dimensional OFF) is not supported");
+                 "'" + clip(tok) + "' (homogeneous or n-dimensional OFF) is not supported");
       }
       // "OFF BINARY" announces binary data after the header line.
       if (!sc_.at_line_end()) {

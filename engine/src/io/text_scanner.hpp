@@ -102,7 +102,7 @@ class TextScanner {
     auto [p, ec] = std::from_chars(b, e, v);
     if (ec == std::errc::result_out_of_range) {
       fail(InputError::Kind::kNonFinite,
-           std::string(what) + " '" + std::string(tok) + "' is out of the double range");
+           std::string(what) + " '" + clip(tok) + "' is out of the double range");
     }
     if (ec != std::errc() || p != e) {
       fail(InputError::Kind::kMalformed, "malformed " + std::string(what) + " '" + clip(tok) + "'");
@@ -137,8 +137,14 @@ class TextScanner {
 
  private:
   bool next_is_lf() const { return pos_ + 1 < text_.size() && text_[pos_ + 1] == '\n'; }
+  // Tokens reach error messages, logs and gRPC statuses: bounded and printable ASCII (raw
+  // bytes of a binary file are no valid UTF-8 and broke the server's JSON log).
   static std::string clip(std::string_view tok) {
-    return tok.size() <= 40 ? std::string(tok) : std::string(tok.substr(0, 40)) + "...";
+    std::string s(tok.substr(0, 40));
+    for (char& c : s) {
+      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
+    }
+    return tok.size() > 40 ? s + "..." : s;
   }
 
   std::string_view text_;

@@ -3,9 +3,11 @@
 // first (index order breaks ties, for determinism).
 
 #include <algorithm>
+#include <string>
 #include <utility>
 #include <vector>
 
+#include "acsmesh/input_error.hpp"
 #include "remesh/remesh_state.hpp"
 
 namespace acsmesh::remesh_ops {
@@ -51,6 +53,14 @@ std::size_t split_long_edges(RemeshState& s) {
     if (m.status(e).deleted()) continue;
     const double l = s.edge_length(e);
     if (l > threshold(e)) queue.emplace_back(l, e.idx());
+  }
+  // Every queued split may add a vertex: refuse before growing past the cap.
+  if (s.p.max_vertices > 0 && m.n_vertices() + queue.size() > s.p.max_vertices) {
+    throw InputError(InputError::Kind::kTooLarge, "remesh", "max_vertices",
+                     "the metric asks for more than " + std::to_string(s.p.max_vertices) +
+                         " vertices (" + std::to_string(m.n_vertices()) + " now, " +
+                         std::to_string(queue.size()) +
+                         " edges to split): sizes too small for the mesh");
   }
   std::sort(queue.begin(), queue.end(), [](const auto& x, const auto& y) {
     return x.first != y.first ? x.first > y.first : x.second < y.second;
