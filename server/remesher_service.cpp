@@ -537,6 +537,8 @@ grpc::Status RemesherService::UploadMesh(grpc::ServerContext* ctx,
         ++index;
         check_not_cancelled(ctx, "receiving");
       } while (reader->Read(&msg));
+      // A client that cancels or goes away also ends the stream: say so, not "truncated".
+      check_not_cancelled(ctx, "receiving");
       if (bytes.size() < header.total_size()) {
         fail(StatusCode::INVALID_ARGUMENT,
              fmt::format("truncated upload: the stream ended after {} of the {} declared bytes",
