@@ -169,7 +169,7 @@ def mode_load():
     clients = int(os.environ.get("LOAD_CLIENTS", "32"))
     sessions = int(os.environ.get("LOAD_SESSIONS", "2"))
     seconds = float(os.environ.get("LOAD_SECONDS", "40"))
-    rounds = int(os.environ.get("LOAD_ROUNDS", "3"))
+    rounds = int(os.environ.get("LOAD_ROUNDS", "4"))
     c = acsmesh_client.Client(addr, deadline=120.0)
     # Sequential reference of every mesh: the results under load must be the same.
     expected = [cycle(c, Recorder(), m) for m in MESHES]
@@ -177,12 +177,14 @@ def mode_load():
     total = Recorder()
     cycles = 0
     freed = 0
+    freed_by_round = []
     all_errors = []
     all_mismatches = []
     for r in range(rounds):
         rec, n, mism, errs = run_load(clients, sessions, seconds / rounds, expected)
         cycles += n
         freed += rec.freed
+        freed_by_round.append(rec.freed)
         all_errors += errs
         all_mismatches += mism
         for rpc, xs in rec.lat.items():
@@ -207,15 +209,19 @@ def mode_load():
     check("results under load = sequential results (faces, result CRC-32)", not all_mismatches,
           str(all_mismatches[:3]))
     check("at least one cycle per client", cycles >= clients, f"{cycles} cycles")
-    # Growth after sessions close, from the end of round 1 (allocator pools warmed) to the end:
-    # 32 MiB allows for allocator caching. Leaking what the sessions of rounds 2.. held (their
+    # Growth after sessions close, from the end of round 2 (glibc's per-thread arenas warm up
+    # over the first two rounds: measured 67 -> 96 -> 99 MiB) to the end: 24 MiB allows for
+    # allocator caching. Leaking what the later rounds' sessions held (their
     # CloseSession.freed_bytes) would grow RSS by that much: the bound only means something
-    # when that is well above 32 MiB, so that is checked too.
-    growth = rss[-1] - rss[1]
-    check("no memory growth after sessions close (VmRSS end - end of round 1 < 32 MiB)",
-          growth < (32 << 20), f"{rss[1] >> 20} -> {rss[-1] >> 20} MiB over {cycles} cycles")
-    check("the closed sessions held far more than the tolerance (> 96 MiB freed)",
-          freed > (96 << 20), f"{freed >> 20} MiB freed")
+    # when that is well above 24 MiB, so that is checked too.
+    base = min(2, rounds - 1)
+    growth = rss[-1] - rss[base]
+    later = sum(freed_by_round[base:])
+    facts.update(rss_baseline_round=base, freed_after_baseline_mib=later >> 20)
+    check(f"no memory growth after sessions close (VmRSS end - end of round {base} < 24 MiB)",
+          growth < (24 << 20), f"{rss[base] >> 20} -> {rss[-1] >> 20} MiB")
+    check("the sessions closed after that held far more (> 48 MiB freed)",
+          later > (48 << 20), f"{later >> 20} MiB freed, {freed >> 20} MiB in all")
     for rpc, v in summ.items():
         print(f"  {rpc:20s} {v['calls']:6d} calls  p50 {v['p50_ms']:8.1f} ms  "
               f"p99 {v['p99_ms']:8.1f} ms  {v['codes']}")

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Load and faults against the real server on loopback (docs/reliability.md, "Load", "Faults"):
 # LOAD_CLIENTS (32) clients × LOAD_SESSIONS (2) sessions repeating the full upload–build–
-# sources–remesh–query–download–close cycle for LOAD_SECONDS (36) in LOAD_ROUNDS (3) rounds:
+# sources–remesh–query–download–close cycle for LOAD_SECONDS (40) in LOAD_ROUNDS (4) rounds:
 # zero failed calls, the results equal the sequential ones, no RSS growth after the sessions
 # close; then disconnects mid-upload/mid-download, cancel and deadline during Remesh, and a
 # SIGTERM under load (health NOT_SERVING first, calls end OK/UNAVAILABLE/CANCELLED, exit 0
@@ -13,7 +13,7 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 export PYTHONPATH="$(dirname "$bin")/../python:$root/client/python"
 script=$(dirname "$0")/service_load_faults.py
 export LOAD_CLIENTS=${LOAD_CLIENTS:-32} LOAD_SESSIONS=${LOAD_SESSIONS:-2}
-export LOAD_SECONDS=${LOAD_SECONDS:-36} LOAD_ROUNDS=${LOAD_ROUNDS:-3}
+export LOAD_SECONDS=${LOAD_SECONDS:-40} LOAD_ROUNDS=${LOAD_ROUNDS:-4}
 figures=${LOAD_FIGURES:-$tmp/figures}
 
 start_server --worker-threads 128 --max-sessions 512
