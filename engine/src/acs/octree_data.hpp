@@ -67,6 +67,8 @@ struct OctreeData {
   // instead of a 56-byte Cell per level), so descents stay in cache. Kept by push_cell and
   // set_children, the only writers of first_child.
   std::vector<std::int32_t> child;
+  // Most cells split() may reach (0 = no cap); past it split() throws InputError(kTooLarge).
+  std::size_t max_cells = 0;
   std::vector<Subdivision> subdiv;
   std::vector<Eigen::Matrix3d> t;  // node length forms
   std::vector<std::uint64_t> key;  // node lattice keys
