@@ -756,7 +756,6 @@ grpc::Status RemesherService::AddMetricSources(grpc::ServerContext* ctx,
       st.control_space->set_cell_limit(0);
       ++st.control_space_version;
       store_.charge(*ls.session, session_memory(st));
-      ls.commit();
     } catch (const InputError& e) {
       if (e.kind() != InputError::Kind::kTooLarge) throw;
       st.control_space.reset();  // partly refined: drop it (see below)
@@ -777,6 +776,7 @@ grpc::Status RemesherService::AddMetricSources(grpc::ServerContext* ctx,
                        "BuildControlSpace again and add fewer or coarser sources",
                        bytes));
     }
+    ls.commit();  // outside the try: a failed checkpoint write is not a budget overflow
     resp->set_sources_added(r.sources);
     resp->set_nodes_changed(r.nodes_changed);
     resp->set_nodes_touched(r.nodes_touched);

@@ -310,7 +310,10 @@ def mode_faults(server_log):
     events = list(c.remesh(s))
     full = time.monotonic() - t0
     v = get().result_version
-    call = c.remesh(s, progress_interval_ms=1)
+    # The raw stub call, not the client's generator: only the call object can be cancelled.
+    call = c.stub.Remesh(pb.RemeshRequest(session_id=s,
+                                          options=pb.RemeshOptions(progress_interval_ms=1)),
+                         metadata=c._md(s), timeout=c.deadline)
     for e in call:
         if e.HasField("progress") and e.progress.stage == "remesh":
             break
