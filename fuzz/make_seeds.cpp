@@ -21,6 +21,7 @@
 #include "acsmesh/prepared_mesh.hpp"
 #include "acsmesh/source_generation.hpp"
 #include "acsmesh/v1/remesher.pb.h"
+#include "service_fuzz_ops.hpp"
 
 namespace fs = std::filesystem;
 using namespace acsmesh;
@@ -76,21 +77,8 @@ void control_space_seeds(const fs::path& out, const std::string& name, const Pol
 }
 
 // Service input: repeated {op u8, length u16 LE, payload} (see service_requests_fuzzer.cpp).
-enum Op : std::uint8_t {
-  kCreateSession,
-  kGetSession,
-  kCloseSession,
-  kListSessions,
-  kUploadMesh,
-  kUploadStream,
-  kSetParameters,
-  kBuildControlSpace,
-  kAddMetricSources,
-  kQueryMetric,
-  kRemesh,
-  kDownloadMesh,
-  kExportControlSpace
-};
+using Op = acsmesh::fuzz::ServiceOp;
+using namespace acsmesh::fuzz;  // the op names
 
 void add_call(std::string& s, Op op, const std::string& payload) {
   if (payload.size() > 0xffff) return;

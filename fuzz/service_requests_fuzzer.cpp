@@ -25,6 +25,7 @@
 #include "call_log.hpp"
 #include "remesher_service.hpp"
 #include "server_config.hpp"
+#include "service_fuzz_ops.hpp"
 #include "session_store.hpp"
 
 namespace {
@@ -35,22 +36,8 @@ using acsmesh::server::ServerConfig;
 using acsmesh::server::SessionLimits;
 using acsmesh::server::SessionStore;
 
-enum Op : std::uint8_t {
-  kCreateSession,
-  kGetSession,
-  kCloseSession,
-  kListSessions,
-  kUploadMesh,
-  kUploadStream,
-  kSetParameters,
-  kBuildControlSpace,
-  kAddMetricSources,
-  kQueryMetric,
-  kRemesh,
-  kDownloadMesh,
-  kExportControlSpace,
-  kOps
-};
+using Op = acsmesh::fuzz::ServiceOp;
+using namespace acsmesh::fuzz;  // the op names
 
 constexpr int kMaxCallsPerInput = 12;
 // Remesh is off: even a coarse Remesh of tests/data/chamfer-cube.off runs ~25 s under ASan and

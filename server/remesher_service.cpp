@@ -1,7 +1,6 @@
 #include "remesher_service.hpp"
 
 #include <fmt/format.h>
-#include <zlib.h>
 
 #include <chrono>
 #include <cmath>
@@ -17,6 +16,7 @@
 #include "acsmesh/source_generation.hpp"
 #include "client_text.hpp"
 #include "service_error.hpp"
+#include "wire_crc32.hpp"
 #include "session_checkpoint.hpp"
 
 namespace acsmesh::server {
@@ -32,19 +32,6 @@ constexpr int kMaxDracoPositionBits = 20;
 
 [[noreturn]] void fail(StatusCode code, const std::string& message) {
   throw ServiceError(code, message);
-}
-
-std::uint32_t crc32_update(std::uint32_t crc, std::string_view bytes) {
-  uLong c = crc;
-  const auto* p = reinterpret_cast<const Bytef*>(bytes.data());
-  std::size_t n = bytes.size();
-  while (n > 0) {  // zlib takes uInt lengths
-    const uInt step = n > (1u << 30) ? (1u << 30) : static_cast<uInt>(n);
-    c = ::crc32(c, p, step);
-    p += step;
-    n -= step;
-  }
-  return static_cast<std::uint32_t>(c);
 }
 
 void set_timestamp(google::protobuf::Timestamp* ts, Clock::time_point t) {

@@ -8,7 +8,6 @@
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
-#include <zlib.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -28,6 +27,7 @@
 #include "service_error.hpp"
 #include "sha256.hpp"
 #include "soup_image.hpp"
+#include "wire_crc32.hpp"
 
 namespace acsmesh::server {
 
@@ -84,19 +84,6 @@ std::optional<FileIdentity> identity_of(const fs::path& p) {
   return FileIdentity{st.st_dev, st.st_ino,
                       std::int64_t{st.st_mtim.tv_sec} * 1'000'000'000 + st.st_mtim.tv_nsec,
                       st.st_size};
-}
-
-std::uint32_t crc32_of(std::string_view bytes) {
-  uLong c = 0;
-  const auto* p = reinterpret_cast<const Bytef*>(bytes.data());
-  std::size_t n = bytes.size();
-  while (n > 0) {
-    const uInt step = n > (1u << 30) ? (1u << 30) : static_cast<uInt>(n);
-    c = ::crc32(c, p, step);
-    p += step;
-    n -= step;
-  }
-  return static_cast<std::uint32_t>(c);
 }
 
 std::string to_hex(std::string_view bytes) {
@@ -172,7 +159,7 @@ std::string manifest_text(const Manifest& m) {
   j["parts"] = {{"mesh", part_json(m.mesh)},
                 {"control_space", part_json(m.control_space)},
                 {"result", part_json(m.result)}};
-  j["crc32"] = crc32_of(j.dump());
+  j["crc32"] = crc32_update(0, j.dump());
   return j.dump(1) + "\n";
 }
 
@@ -193,7 +180,7 @@ Manifest parse_manifest(const std::string& text) {
   }
   const auto crc = j["crc32"].get<std::uint32_t>();
   j.erase("crc32");
-  if (crc32_of(j.dump()) != crc) throw std::runtime_error("manifest checksum mismatch");
+  if (crc32_update(0, j.dump()) != crc) throw std::runtime_error("manifest checksum mismatch");
   try {
     Manifest m;
     m.generation = j.at("generation").get<std::uint64_t>();
@@ -327,13 +314,13 @@ PartRef write_part(const fs::path& dir, const std::string& name, std::string_vie
   }
   write_synced(tmp, bytes);
   rename_file(tmp, dir / name);
-  return PartRef{name, format, bytes.size(), crc32_of(bytes)};
+  return PartRef{name, format, bytes.size(), crc32_update(0, bytes)};
 }
 
 // The bytes of a part, checked against the manifest's size and CRC-32.
 std::string read_part(const fs::path& dir, const PartRef& p, std::size_t max_bytes) {
   std::string b = read_whole_file(dir / p.file, max_bytes);
-  if (b.size() != p.bytes || crc32_of(b) != p.crc32) {
+  if (b.size() != p.bytes || crc32_update(0, b) != p.crc32) {
     throw std::runtime_error(
         fmt::format("part {} does not match the manifest (size or CRC-32)", p.file));
   }
