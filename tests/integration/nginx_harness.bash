@@ -8,8 +8,15 @@
 #   backend_of SESSION          the replica whose log holds the session's calls ("" if none,
 #                               "I J" if several)
 #   calls_on I SESSION          how many calls of SESSION replica I logged
+#   skip_without_nginx          for tests: SKIP (exit 0) with a reason when nginx is missing
 # backend_flags (array) is passed to every replica (e.g. a shared --state-dir).
 nginx_bin=$(command -v nginx || echo /usr/sbin/nginx)
+skip_without_nginx() {
+  if [ ! -x "$nginx_bin" ]; then
+    echo "SKIP: nginx is needed (scripts/setup.sh installs Debian's nginx-light)"
+    exit 0
+  fi
+}
 nginx_template=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)/docker/nginx
 declare -a backend_addr backend_pid
 backend_flags=()

@@ -11,10 +11,7 @@ source "$(dirname "$0")/service_harness.bash"
 source "$(dirname "$0")/nginx_harness.bash"
 root=$(cd "$(dirname "$0")/../.." && pwd)
 export PYTHONPATH="$(dirname "$bin")/../python:$root/client/python"
-if [ ! -x "$nginx_bin" ]; then
-  echo "SKIP: nginx is needed (scripts/setup.sh installs Debian's nginx-light)"
-  exit 0
-fi
+skip_without_nginx
 "$nginx_bin" -v 2>&1
 
 for i in 1 2 3; do start_backend "$i"; done

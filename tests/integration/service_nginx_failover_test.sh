@@ -14,10 +14,7 @@ source "$(dirname "$0")/service_harness.bash"
 source "$(dirname "$0")/nginx_harness.bash"
 root=$(cd "$(dirname "$0")/../.." && pwd)
 export PYTHONPATH="$(dirname "$bin")/../python:$root/client/python"
-if [ ! -x "$nginx_bin" ]; then
-  echo "SKIP: nginx is needed (scripts/setup.sh installs Debian's nginx-light)"
-  exit 0
-fi
+skip_without_nginx
 drive() { "$py" "$root/tests/integration/checkpoint_client.py" "$proxy" - "$@"; }
 same() { "$py" -c "import json,sys; sys.exit(0 if json.load(open(sys.argv[1])) == json.load(open(sys.argv[2])) else 1)" "$1" "$2"; }
 field() { json "$1" "j.get('$2')"; }
