@@ -4,6 +4,7 @@
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/grpcpp.h>
 #include <grpcpp/health_check_service_interface.h>
+#include <malloc.h>
 #include <signal.h>
 
 #include <CLI/CLI.hpp>
@@ -127,6 +128,13 @@ int serve(const ServerConfig& config) {
          ++tick) {
       if (std::size_t n = store.expire_idle(Clock::now()); n > 0) {
         log_event("expired", fmt::format("{} idle sessions", n));
+      }
+      // glibc keeps freed pages in its per-thread arenas; after sessions go, give them back so
+      // the container's resident memory follows the sessions it holds (a memory limit counts RSS).
+      if (store.take_released_bytes() > 0) {
+#ifdef __GLIBC__
+        malloc_trim(0);
+#endif
       }
       // Idle sessions of every replica sharing the state directory, every 5 s.
       if (checkpoints && tick % 5 == 0) {

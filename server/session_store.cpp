@@ -104,6 +104,7 @@ std::optional<std::size_t> SessionStore::close(const std::string& id, const std:
   std::lock_guard charge_lock(charge_mutex_);
   const std::size_t bytes = s->memory_bytes.exchange(0);
   in_use_ -= bytes;
+  released_ += bytes;
   s->state = SessionState{};
   return bytes;
 }
@@ -117,7 +118,9 @@ void SessionStore::discard(Session& s) {
   }
   s.closed = true;
   std::lock_guard charge_lock(charge_mutex_);
-  in_use_ -= s.memory_bytes.exchange(0);
+  const std::size_t bytes = s.memory_bytes.exchange(0);
+  in_use_ -= bytes;
+  released_ += bytes;
   s.state = SessionState{};
 }
 
@@ -171,7 +174,9 @@ std::size_t SessionStore::expire_idle(Clock::time_point now) {
   for (auto& s : expired) {
     std::lock_guard session_lock(s->mutex);
     std::lock_guard charge_lock(charge_mutex_);
-    in_use_ -= s->memory_bytes.exchange(0);
+    const std::size_t bytes = s->memory_bytes.exchange(0);
+    in_use_ -= bytes;
+    released_ += bytes;
     s->state = SessionState{};
   }
   return expired.size();

@@ -90,12 +90,16 @@ class SessionStore {
   std::size_t memory_in_use() const { return in_use_.load(); }
   std::size_t session_count();
   const SessionLimits& limits() const { return limits_; }
+  // Bytes of closed, expired and discarded sessions since the last call (then reset to 0): the
+  // server's cue to hand freed heap back to the operating system.
+  std::size_t take_released_bytes() { return released_.exchange(0); }
 
  private:
   SessionLimits limits_;
   std::mutex mutex_;  // guards sessions_ (never held while waiting for a session mutex)
   std::map<std::string, std::shared_ptr<Session>> sessions_;
   std::atomic<std::size_t> in_use_{0};
+  std::atomic<std::size_t> released_{0};
   std::mutex charge_mutex_;
 };
 

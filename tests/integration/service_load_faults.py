@@ -193,6 +193,7 @@ def mode_load():
                 total.codes.setdefault(rpc, {}).setdefault(code, 0)
                 total.codes[rpc][code] += k
         left = c.stub.ListSessions(pb.ListSessionsRequest(), timeout=30).sessions
+        time.sleep(2.5)  # the server hands freed heap back to the OS once a second
         rss.append(vm("VmRSS"))
         print(f"round {r + 1}: {n} cycles, {len(errs)} errors, {len(left)} sessions left, "
               f"VmRSS {rss[-1] >> 20} MiB", flush=True)
@@ -209,9 +210,10 @@ def mode_load():
     check("results under load = sequential results (faces, result CRC-32)", not all_mismatches,
           str(all_mismatches[:3]))
     check("at least one cycle per client", cycles >= clients, f"{cycles} cycles")
-    # Growth after sessions close, from the end of round 2 (glibc's per-thread arenas warm up
-    # over the first two rounds: measured 67 -> 96 -> 99 MiB) to the end: 24 MiB allows for
-    # allocator caching. Leaking what the later rounds' sessions held (their
+    # Growth after sessions close, from the end of round 2 (gRPC's and glibc's per-thread state
+    # warms up over the first rounds) to the end: 24 MiB allows for allocator caching that
+    # malloc_trim cannot return (untrimmed, RSS wandered 64 -> 90 -> 94 MiB; trimmed, it stays
+    # at 28-29 MiB). Leaking what the later rounds' sessions held (their
     # CloseSession.freed_bytes) would grow RSS by that much: the bound only means something
     # when that is well above 24 MiB, so that is checked too.
     base = min(2, rounds - 1)
