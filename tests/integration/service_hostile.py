@@ -488,9 +488,10 @@ for s in (1e200, 1e-200):
     s_id = alice.create_session().id
     code, msg = call(lambda: (alice.upload(s_id, obj(scaled(s), CUBE_F)),
                               alice.build_control_space(s_id), list(alice.remesh(s_id))))
-    record(M, f"cube scaled by {s:g} (beyond the squared range)",
-           "OK or INVALID_ARGUMENT naming the range; never a crash",
-           code in (C.OK, C.INVALID_ARGUMENT) and alive(), f"{code.name}: {msg[:120]}")
+    record(M, f"cube scaled by {s:g} (beyond the supported 1e-64..1e64)",
+           "INVALID_ARGUMENT ~ /outside the supported .*: rescale the coordinates/",
+           code == C.INVALID_ARGUMENT and "rescale the coordinates" in msg and alive(),
+           f"{code.name}: {msg[:160]}")
     alice.close_session(s_id)
 
 # -- parameters at and beyond every bound ------------------------------------------------------

@@ -160,6 +160,26 @@ TEST(PrepCleanup, RejectsCoordinatesWhoseExtentOverflows) {
   }
 }
 
+TEST(PrepCleanup, RejectsMeshScalesOutsideTheSupportedRange) {
+  for (double scale : {1e-70, 1e70}) {
+    PolygonSoup s = make_cube();
+    for (auto& p : s.points) p *= scale;
+    try {
+      prepare_mesh(s);
+      FAIL() << "a cube scaled by " << scale << " must be refused";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.kind(), InputError::Kind::kDegenerate);
+      EXPECT_NE(std::string(e.what()).find("rescale the coordinates"), std::string::npos)
+          << e.what();
+    }
+  }
+  for (double scale : {1e-60, 1e60}) {  // inside the range: prepared like the unit cube
+    PolygonSoup s = make_cube();
+    for (auto& p : s.points) p *= scale;
+    EXPECT_EQ(prepare_mesh(s).mesh.n_faces(), prepare_mesh(make_cube()).mesh.n_faces());
+  }
+}
+
 TEST(PrepCleanup, ToSoupRoundTripsTheMesh) {
   const PreparedMesh p = prepare_mesh(make_cube());
   const PolygonSoup back = to_soup(p.mesh);

@@ -44,7 +44,12 @@ struct EdgeTable {
   std::uint32_t count(std::size_t e) const { return edge_start[e + 1] - edge_start[e]; }
 };
 
-// Bounding-box diagonal of the points the faces use; checks indices and finiteness.
+// The mesh scales (bounding-box diagonal) the engine's double arithmetic supports.
+inline constexpr double kMinDiagonal = 1e-64;
+inline constexpr double kMaxDiagonal = 1e64;
+
+// Bounding-box diagonal of the points the faces use; checks indices, finiteness and that the
+// diagonal is 0 or within [kMinDiagonal, kMaxDiagonal].
 double referenced_diagonal(const PolygonSoup& soup, const char* source);
 
 // Merges points within tolerance (absolute; D is the diagonal) and keeps only referenced points;

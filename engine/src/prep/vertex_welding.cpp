@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
 
@@ -100,6 +101,17 @@ double referenced_diagonal(const PolygonSoup& soup, const char* source) {
   if (!std::isfinite(diagonal)) {
     throw InputError(InputError::Kind::kNonFinite, source, "bounding box",
                      "the coordinates span more than the double range (diagonal overflows)");
+  }
+  // Metric tensors scale as 1/length^2 and their products as 1/length^6: a mesh of 1e100 came
+  // back unadapted and one of 1e-100 lost every face to underflowing areas, while 1e±70 remesh
+  // as the unit cube does. Refuse outside 1e±64 with a message that says what to do.
+  if (diagonal > 0.0 && (diagonal < kMinDiagonal || diagonal > kMaxDiagonal)) {
+    char detail[160];
+    std::snprintf(detail, sizeof detail,
+                  "the mesh spans %.3g (bounding-box diagonal), outside the supported %g..%g: "
+                  "rescale the coordinates",
+                  diagonal, kMinDiagonal, kMaxDiagonal);
+    throw InputError(InputError::Kind::kDegenerate, source, "bounding box", detail);
   }
   return diagonal;
 }
