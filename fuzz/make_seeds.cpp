@@ -124,10 +124,15 @@ void service_seeds(const fs::path& out, const std::string& name, const PolygonSo
   add_call(session, kCloseSession, "");
   write(out / "service" / (name + "_session.bin"), session);
 
-  std::string full;  // the downloads (Remesh is off in the fuzzer, see kFuzzRemesh)
+  v1::RemeshRequest remesh;
+  remesh.mutable_options()->set_max_iterations(2);
+  remesh.mutable_options()->set_result_format(v1::MESH_FORMAT_OBJ);
+
+  std::string full;  // remesh, then download the result, the input and the field
   add_call(full, kCreateSession, create.SerializeAsString());
   add_call(full, kUploadMesh, upload);
   add_call(full, kBuildControlSpace, "");
+  add_call(full, kRemesh, remesh.SerializeAsString());
   add_call(full, kDownloadMesh, download.SerializeAsString());
   download.set_which(v1::MESH_KIND_INPUT);
   download.set_format(v1::MESH_FORMAT_STL);

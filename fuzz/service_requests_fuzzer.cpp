@@ -40,10 +40,9 @@ using Op = acsmesh::fuzz::ServiceOp;
 using namespace acsmesh::fuzz;  // the op names
 
 constexpr int kMaxCallsPerInput = 12;
-// Remesh is off: even a coarse Remesh of tests/data/chamfer-cube.off runs ~25 s under ASan and
-// keeps running long past its 1 s deadline (the engine checks for cancellation too rarely), so
-// every input reaching it timed out (docs/reliability.md, open finding). Flip to fuzz it.
-constexpr bool kFuzzRemesh = false;
+// Each Remesh may run to its 1 s deadline (and a little past it, to the engine's next progress
+// point); two per input keep an input well inside libFuzzer's 10 s timeout.
+constexpr int kMaxRemeshesPerInput = 2;
 
 ServerConfig fuzz_config() {
   ServerConfig c;
@@ -54,6 +53,9 @@ ServerConfig fuzz_config() {
   c.max_query_points = 64;
   c.max_sources_per_call = 64;
   c.engine_threads = 1;
+  // The default 2x100k samples of the quality report take ~3 s per Remesh under ASan, whatever
+  // the mesh; 2000 keep a Remesh of the seeds' meshes well inside its deadline.
+  c.quality_samples = 2000;
   return c;
 }
 
@@ -173,7 +175,8 @@ void upload_stream(Harness& h, std::string_view payload, const std::string& sess
   (void)writer->Finish();
 }
 
-void call(Harness& h, std::uint8_t op, std::string_view payload, std::string& current) {
+void call(Harness& h, std::uint8_t op, std::string_view payload, std::string& current,
+          int& remeshes_left) {
   RemesherService& s = h.service;
   grpc::ServerContext ctx;
   switch (static_cast<Op>(op % kOps)) {
@@ -238,7 +241,7 @@ void call(Harness& h, std::uint8_t op, std::string_view payload, std::string& cu
       break;
     }
     case kRemesh: {
-      if (!kFuzzRemesh) break;
+      if (remeshes_left-- <= 0) break;
       auto req = parse<v1::RemeshRequest>(payload);
       default_session(req, current);
       // The deadline bounds a run with extreme sizes the way a real client's would.
@@ -289,7 +292,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::string current;
   std::uint8_t op;
   std::string_view payload;
-  for (int i = 0; i < kMaxCallsPerInput && r.next(op, payload); ++i) call(h, op, payload, current);
+  int remeshes_left = kMaxRemeshesPerInput;
+  for (int i = 0; i < kMaxCallsPerInput && r.next(op, payload); ++i) {
+    call(h, op, payload, current, remeshes_left);
+  }
   h.reset();
   return 0;
 }

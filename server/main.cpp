@@ -201,6 +201,10 @@ int main(int argc, char** argv) {
                  "Most sources per AddMetricSources call")
       ->envname("ACSMESH_MAX_SOURCES_PER_CALL")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 24));
+  app.add_option("--quality-samples", c.quality_samples,
+                 "Random points per direction of each Remesh's sampled Hausdorff distance")
+      ->envname("ACSMESH_QUALITY_SAMPLES")
+      ->check(CLI::Range(std::size_t{0}, std::size_t{100'000'000}));
   app.add_option("--engine-threads", c.engine_threads,
                  "Threads of one engine stage (0 = all cores; results do not depend on it)")
       ->envname("ACSMESH_ENGINE_THREADS")

@@ -857,6 +857,7 @@ grpc::Status RemesherService::Remesh(grpc::ServerContext* ctx, const v1::RemeshR
     PipelineParameters p = pipeline_parameters(st.parameters, st.mesh->diagonal,
                                                config_.engine_threads);
     if (options.max_iterations() > 0) p.remesh.max_passes = options.max_iterations();
+    p.quality.hausdorff_samples = config_.quality_samples;
     // The result obeys the mesh cap too (≈ 2 faces per vertex): sizes far below the mesh's
     // scale would otherwise grow it until memory runs out.
     p.remesh.max_vertices = std::max<std::size_t>(config_.max_mesh_faces / 2, 4);

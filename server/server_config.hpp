@@ -18,6 +18,9 @@ struct ServerConfig {
   std::size_t max_query_points = 131072;
   std::size_t max_sources_per_call = 131072;
   int engine_threads = 0;  // 0 = every core (results do not depend on it)
+  // Random points per direction of the quality report's sampled Hausdorff distance (plus every
+  // vertex): its cost is fixed whatever the mesh, ~0.1 s per Remesh on one core.
+  std::size_t quality_samples = 100000;
   std::string tokens_file;
   std::string tls_cert;
   std::string tls_key;

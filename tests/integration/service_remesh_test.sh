@@ -39,6 +39,18 @@ PY
 check "service and in-process give the same mesh" test $? -eq 0
 check "remote report has the quality figures" test \
   "$(json "$tmp/remote.json" "j['metric_length']['share_in_range'] > 0.9 and j['vertices'] > 0")" = True
+check "remote report sampled 100000 points per direction (+ vertices)" test \
+  "$(json "$tmp/remote.json" "j['hausdorff']['samples_forward'] == 100000 + j['vertices']")" = True
+
+# --quality-samples sets how many points each Remesh samples, nothing else.
+default_addr=$addr
+start_server --quality-samples 5000
+"$bin" remesh "$data/fandisk.off" -o "$tmp/few.obj" --server "$addr" --quiet \
+  --report "$tmp/few.json" >/dev/null
+check "--quality-samples 5000: 5000 points per direction (+ vertices)" test \
+  "$(json "$tmp/few.json" "j['hausdorff']['samples_forward'] == 5000 + j['vertices']")" = True
+check "--quality-samples: the same mesh" cmp -s "$tmp/few.obj" "$tmp/remote.obj"
+addr=$default_addr
 
 "$bin" remesh "$data/fandisk.off" -o "$tmp/x.obj" --server "$addr" --layers 3 2>"$tmp/e.txt" >/dev/null
 check "service-fixed parameter refused (exit 1)" test $? -eq 1

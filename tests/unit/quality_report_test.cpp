@@ -7,6 +7,7 @@
 #include <tbb/global_control.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -206,6 +207,30 @@ TEST(QualityReport, SameFiguresForAnyThreadCount) {
   other.seed = 2;
   EXPECT_NE(measure_quality(result, input, nullptr, other).mean_distance_forward,
             many.mean_distance_forward);
+}
+
+TEST(QualityReport, ProgressRisesToOneAndMayStopTheSampling) {
+  const TriMesh input = to_trimesh(testing::icosphere(1.0, 3));
+  const TriMesh result = to_trimesh(testing::icosphere(1.02, 2, 0.3));
+  QualityOptions o;
+  o.hausdorff_samples = 200000;  // several blocks per direction
+  std::vector<double> seen;
+  o.on_progress = [&](double f) { seen.push_back(f); };
+  const QualityReport watched = measure_quality(result, input, nullptr, o);
+  ASSERT_GT(seen.size(), 4u);
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+  EXPECT_GT(seen.front(), 0.0);
+  EXPECT_DOUBLE_EQ(seen.back(), 1.0);
+  o.on_progress = {};  // watching does not change the figures
+  EXPECT_EQ(measure_quality(result, input, nullptr, o).hausdorff, watched.hausdorff);
+
+  struct Stop {};
+  int calls = 0;
+  o.on_progress = [&](double) {
+    if (++calls == 2) throw Stop{};
+  };
+  EXPECT_THROW(measure_quality(result, input, nullptr, o), Stop);
+  EXPECT_EQ(calls, 2);  // stopped at the second block, not after all of them
 }
 
 TEST(QualityReport, JsonAndText) {

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,6 +19,10 @@ namespace acsmesh {
 struct QualityOptions {
   std::size_t hausdorff_samples = 100000;  // random area-weighted points per direction
   std::uint64_t seed = 1;                  // the same seed gives the same figures
+  // Called on the calling thread with the share of the distance sampling done (0..1), between
+  // blocks of samples; it may throw to abandon the measurement (the pipeline's cancellation:
+  // under a sanitizer the sampling of a small mesh takes seconds).
+  std::function<void(double)> on_progress;
 };
 
 // counts[i] holds values in [edges[i], edges[i+1]); the last count everything >= edges.back()
@@ -109,7 +114,9 @@ struct SampledDistance {
 };
 // From `from` (samples random area-weighted points and all its vertices) to the exact
 // closest points of `to`; deterministic per seed and independent of the thread count.
+// on_progress (if set) gets the share done after each block of samples, on the calling thread.
 SampledDistance sampled_distance(const TriMesh& from, const TriangleBvh& to, std::size_t samples,
-                                 std::uint64_t seed);
+                                 std::uint64_t seed,
+                                 const std::function<void(double)>& on_progress = {});
 
 }  // namespace acsmesh

@@ -16,6 +16,7 @@ namespace acsmesh {
 namespace {
 
 constexpr std::size_t kChunk = 2048;
+constexpr std::size_t kChunksPerBlock = 16;  // 32k samples between progress calls
 
 std::uint64_t splitmix64(std::uint64_t x) {
   x += 0x9e3779b97f4a7c15ULL;
@@ -36,7 +37,8 @@ struct Partial {
 }  // namespace
 
 SampledDistance sampled_distance(const TriMesh& from, const TriangleBvh& to, std::size_t samples,
-                                 std::uint64_t seed) {
+                                 std::uint64_t seed,
+                                 const std::function<void(double)>& on_progress) {
   std::vector<Eigen::Vector3d> vertices;
   vertices.reserve(from.n_vertices());
   for (auto v : from.vertices()) vertices.push_back(to_eigen(from.point(v)));
@@ -68,37 +70,41 @@ SampledDistance sampled_distance(const TriMesh& from, const TriangleBvh& to, std
   const std::size_t random_chunks = (samples + kChunk - 1) / kChunk;
   const std::size_t vertex_chunks = (vertices.size() + kChunk - 1) / kChunk;
   std::vector<Partial> partial(random_chunks + vertex_chunks);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, partial.size()),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t c = r.begin(); c != r.end(); ++c) {
-                        Partial p;
-                        const auto add = [&](const Eigen::Vector3d& q) {
-                          const double d = std::sqrt(to.closest_point(q).squared_distance);
-                          p.max = std::max(p.max, d);
-                          p.sum += d;
-                        };
-                        if (c < random_chunks) {
-                          std::mt19937_64 rng(splitmix64(seed ^ splitmix64(c)));
-                          const std::size_t n = std::min(kChunk, samples - c * kChunk);
-                          for (std::size_t i = 0; i < n; ++i) {
-                            const double target = unit(rng) * area;
-                            std::size_t t = std::upper_bound(cumulative_area.begin(),
-                                                             cumulative_area.end(), target) -
-                                            cumulative_area.begin();
-                            t = std::min(t, triangles.size() - 1);
-                            // Uniform in the triangle: s = √r1 spreads the points evenly.
-                            const double s = std::sqrt(unit(rng)), r2 = unit(rng);
-                            const auto& tri = triangles[t];
-                            add((1 - s) * tri[0] + s * (1 - r2) * tri[1] + s * r2 * tri[2]);
-                          }
-                        } else {
-                          const std::size_t first = (c - random_chunks) * kChunk;
-                          const std::size_t last = std::min(vertices.size(), first + kChunk);
-                          for (std::size_t i = first; i < last; ++i) add(vertices[i]);
-                        }
-                        partial[c] = p;
-                      }
-                    });
+  const auto sample_chunks = [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t c = r.begin(); c != r.end(); ++c) {
+      Partial p;
+      const auto add = [&](const Eigen::Vector3d& q) {
+        const double d = std::sqrt(to.closest_point(q).squared_distance);
+        p.max = std::max(p.max, d);
+        p.sum += d;
+      };
+      if (c < random_chunks) {
+        std::mt19937_64 rng(splitmix64(seed ^ splitmix64(c)));
+        const std::size_t n = std::min(kChunk, samples - c * kChunk);
+        for (std::size_t i = 0; i < n; ++i) {
+          const double target = unit(rng) * area;
+          std::size_t t = std::upper_bound(cumulative_area.begin(), cumulative_area.end(), target) -
+                          cumulative_area.begin();
+          t = std::min(t, triangles.size() - 1);
+          // Uniform in the triangle: s = √r1 spreads the points evenly.
+          const double s = std::sqrt(unit(rng)), r2 = unit(rng);
+          const auto& tri = triangles[t];
+          add((1 - s) * tri[0] + s * (1 - r2) * tri[1] + s * r2 * tri[2]);
+        }
+      } else {
+        const std::size_t first = (c - random_chunks) * kChunk;
+        const std::size_t last = std::min(vertices.size(), first + kChunk);
+        for (std::size_t i = first; i < last; ++i) add(vertices[i]);
+      }
+      partial[c] = p;
+    }
+  };
+  // Blocks of chunks between progress calls; the chunks' seeds, not the blocks, fix the result.
+  for (std::size_t first = 0; first < partial.size(); first += kChunksPerBlock) {
+    const std::size_t last = std::min(partial.size(), first + kChunksPerBlock);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(first, last), sample_chunks);
+    if (on_progress) on_progress(static_cast<double>(last) / static_cast<double>(partial.size()));
+  }
   double sum = 0;
   for (const Partial& p : partial) {
     out.max = std::max(out.max, p.max);

@@ -115,10 +115,16 @@ QualityReport measure_quality(const TriMesh& result, const TriMesh& input,
   const double scale = r.diagonal > 0 ? 1.0 / r.diagonal : 1.0;
   const TriangleBvh result_bvh(result);
   // Different streams for the two directions, both fixed by the seed.
+  // Progress: the forward half, then the backward half.
+  const auto half = [&](double offset) -> std::function<void(double)> {
+    if (!options.on_progress) return {};
+    return [&options, offset](double f) { options.on_progress(offset + 0.5 * f); };
+  };
   const SampledDistance forward =
-      sampled_distance(result, input_bvh, options.hausdorff_samples, options.seed);
-  const SampledDistance backward = sampled_distance(input, result_bvh, options.hausdorff_samples,
-                                                    options.seed ^ 0x5bd1e9955bd1e995ULL);
+      sampled_distance(result, input_bvh, options.hausdorff_samples, options.seed, half(0.0));
+  const SampledDistance backward =
+      sampled_distance(input, result_bvh, options.hausdorff_samples,
+                       options.seed ^ 0x5bd1e9955bd1e995ULL, half(0.5));
   r.hausdorff_forward = forward.max * scale;
   r.hausdorff_backward = backward.max * scale;
   r.hausdorff = std::max(r.hausdorff_forward, r.hausdorff_backward);

@@ -188,7 +188,9 @@ RemeshOutcome remesh_with_control_space(const PreparedMesh& prepared,
     t0 = Clock::now();
     reporter.report(PipelineStage::kQuality, 0.0);
     StageTimes times = std::move(out.quality.stage_seconds);
-    out.quality = measure_quality(out.result.mesh, start.mesh, &control_space, p.quality);
+    QualityOptions quality = p.quality;  // a cancelled call stops within the sampling too
+    quality.on_progress = [&](double f) { reporter.report(PipelineStage::kQuality, f); };
+    out.quality = measure_quality(out.result.mesh, start.mesh, &control_space, quality);
     count_features(prepared, out.result, out.quality);
     out.quality.stage_seconds = std::move(times);
     out.quality.stage_seconds.emplace_back(to_string(PipelineStage::kQuality), seconds_since(t0));
