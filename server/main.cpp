@@ -95,12 +95,26 @@ int serve(const ServerConfig& config) {
   builder.AddListeningPort(config.listen, credentials(config), &port);
   builder.RegisterService(&service);
   // Room for the largest query or source batch; chunks are capped at 1 MiB by the handlers.
-  const std::size_t max_message =
+  const std::size_t max_message = std::min<std::size_t>(
       std::max<std::size_t>({std::size_t{4} << 20, config.max_query_points * 3 * 9 + (1 << 16),
-                             config.max_sources_per_call * 15 * 9 + (1 << 16)});
-  builder.SetMaxReceiveMessageSize(static_cast<int>(std::min<std::size_t>(max_message, 1u << 30)));
+                             config.max_sources_per_call * 15 * 9 + (1 << 16)}),
+      std::size_t{1} << 30);
+  builder.SetMaxReceiveMessageSize(static_cast<int>(max_message));
+  // gRPC checks the receive limit only once the whole message is in: a 240 MB QueryMetric cost
+  // 232 MiB before its refusal, a 2 GB one 2 GB. The memory quota is what bounds it: past the
+  // quota the transport resets streams (RESOURCE_EXHAUSTED) instead of buffering on.
+  const std::size_t transport_memory =
+      config.transport_memory != 0 ? config.transport_memory
+                                   : std::max<std::size_t>(std::size_t{64} << 20, 4 * max_message);
+  if (transport_memory < max_message + (std::size_t{1} << 20)) {
+    throw CLI::ValidationError(
+        "--transport-memory",
+        fmt::format("{} bytes cannot hold the largest message ({} bytes) plus 1 MiB",
+                    transport_memory, max_message));
+  }
   grpc::ResourceQuota quota("acsmesh-server");
   quota.SetMaxThreads(config.worker_threads);
+  quota.Resize(transport_memory);
   builder.SetResourceQuota(quota);
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, 60000);
   builder.AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS, 10000);
@@ -110,9 +124,12 @@ int serve(const ServerConfig& config) {
     return 1;
   }
   server->GetHealthCheckService()->SetServingStatus("acsmesh.v1.Remesher", true);
-  log_event("listening", fmt::format("{} (port {}, {}, auth {})", config.listen, port,
-                                     config.tls_cert.empty() ? "plaintext" : (config.client_ca.empty() ? "TLS" : "mTLS"),
-                                     tokens ? fmt::format("on, {} tokens", tokens->size()) : "off"));
+  log_event(
+      "listening",
+      fmt::format(
+          "{} (port {}, {}, auth {}, transport memory {} MiB)", config.listen, port,
+          config.tls_cert.empty() ? "plaintext" : (config.client_ca.empty() ? "TLS" : "mTLS"),
+          tokens ? fmt::format("on, {} tokens", tokens->size()) : "off", transport_memory >> 20));
   if (!config.port_file.empty()) {
     std::ofstream(config.port_file + ".tmp") << port << "\n";
     std::rename((config.port_file + ".tmp").c_str(), config.port_file.c_str());
@@ -201,6 +218,12 @@ int main(int argc, char** argv) {
                  "Most sources per AddMetricSources call")
       ->envname("ACSMESH_MAX_SOURCES_PER_CALL")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 24));
+  app.add_option("--transport-memory", c.transport_memory,
+                 "Memory gRPC may hold for received messages of all calls together (bytes); past "
+                 "it calls are reset with RESOURCE_EXHAUSTED; 0 = 4 x the largest message, at "
+                 "least 64 MiB")
+      ->envname("ACSMESH_TRANSPORT_MEMORY")
+      ->check(CLI::Range(std::size_t{0}, std::size_t{1} << 40));
   app.add_option("--engine-threads", c.engine_threads,
                  "Threads of one engine stage (0 = all cores; results do not depend on it)")
       ->envname("ACSMESH_ENGINE_THREADS")

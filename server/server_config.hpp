@@ -17,6 +17,9 @@ struct ServerConfig {
   int session_ttl_seconds = 1800;
   std::size_t max_query_points = 131072;
   std::size_t max_sources_per_call = 131072;
+  // gRPC's resource quota for what its transport holds (received, not yet handed over bytes);
+  // 0 = 4 x the largest message, at least 64 MiB (docs/service.md, docs/reliability.md).
+  std::size_t transport_memory = 0;
   int engine_threads = 0;  // 0 = every core (results do not depend on it)
   std::string tokens_file;
   std::string tls_cert;

@@ -3,7 +3,8 @@
 Usage: service_hostile.py ADDR EXPIRY_ADDR SERVER_PID DATA_DIR TOKEN_A TOKEN_B ROWS_FILE
 
 ADDR: a server with tokens TOKEN_A and TOKEN_B, a small --memory-budget (BUDGET env, bytes),
---max-query-points QCAP and --max-sources-per-call SCAP (env); EXPIRY_ADDR: a server with
+--max-query-points QCAP, --max-sources-per-call SCAP and --transport-memory TRANSPORT (env);
+EXPIRY_ADDR: a server with
 --session-ttl 1 and no tokens. Every case sends one bad input and checks the status code and
 that the message names the field or limit; around them, reference sessions of both tokens are
 checksummed before and after (nothing they hold may change), and the server's VmHWM must stay
@@ -30,6 +31,7 @@ BUDGET = int(os.environ["BUDGET"])
 QCAP = int(os.environ["QCAP"])
 SCAP = int(os.environ["SCAP"])
 MAX_FACES = int(os.environ["MAX_FACES"])
+TRANSPORT = int(os.environ["TRANSPORT"])
 C = grpc.StatusCode
 rng = random.Random(20261213)
 
@@ -249,8 +251,10 @@ alice.close_session(other)
 expect(U, "a chunk of 1 MiB + 1 byte", C.INVALID_ARGUMENT, "1 MiB",
        lambda: upload_raw(alice, chunks(victim, big, chunk=(1 << 20) + 1), victim))
 huge_chunk = b"\0" * (40 << 20)
+# Within --transport-memory gRPC takes the whole message, then refuses it; past it (other calls
+# holding transport memory) it resets the stream: ENHANCE_YOUR_CALM = error code 11.
 expect(U, "one 40 MiB message (over gRPC's receive limit)", C.RESOURCE_EXHAUSTED,
-       "larger than max|message",
+       "larger than max|error code 11",
        lambda: upload_raw(alice, [pb.UploadMeshRequest(header=header(victim, huge_chunk),
                                                        data=huge_chunk)], victim,
                           stub=raw_stub))
@@ -660,12 +664,15 @@ def raw_query(sid, n_points):
 
 
 hwm0 = vm("VmHWM")
+# gRPC checks its receive limit only once the whole message is in; --transport-memory (gRPC's
+# memory quota) stops it at TRANSPORT bytes by resetting the stream (ENHANCE_YOUR_CALM, error
+# code 11, RESOURCE_EXHAUSTED). Without the quota it held all 229 MiB; a handler that allocated
+# the points would add > 700.
 code, msg = expect(Q, "10^7 points in one call (240 MB message)", C.RESOURCE_EXHAUSTED,
-                   "larger than max|max-query-points", lambda: raw_query(p, 10_000_000))
-# gRPC (not the handler) buffers what its flow-control window let in before it refuses the
-# message: ~140 MiB measured on loopback. A handler that allocated the points would add > 700.
-record(Q, "  ... server memory while refusing it (gRPC's receive buffer)", "VmHWM +< 256 MiB",
-       vm("VmHWM") - hwm0 < (256 << 20), f"+{(vm('VmHWM') - hwm0) >> 20} MiB")
+                   "larger than max|error code 11", lambda: raw_query(p, 10_000_000))
+record(Q, "  ... server memory while refusing it (gRPC's receive buffer)",
+       f"VmHWM +< --transport-memory + 32 MiB = {(TRANSPORT >> 20) + 32} MiB",
+       vm("VmHWM") - hwm0 < TRANSPORT + (32 << 20), f"+{(vm('VmHWM') - hwm0) >> 20} MiB")
 code, msg = expect(Q, f"{QCAP * 4} points (under the message cap, over the point cap)",
                    C.RESOURCE_EXHAUSTED, "max-query-points", lambda: raw_query(p, QCAP * 4))
 
@@ -741,11 +748,13 @@ after = (fingerprint(alice, ref_a), fingerprint(bob, ref_b))
 record(A, "reference sessions of both tokens: input, result, field, query, versions", "identical",
        after == before, "identical" if after == before else f"{before} != {after}")
 hwm = vm("VmHWM")
-# gRPC buffers each refused oversized message (~140 MiB) outside the budget; two of them may
-# overlap when the machine is loaded. Anything unbounded (a declared 1e8 vertices) is GBs.
-record(A, "server peak memory (VmHWM)", f"< start RSS + budget + 384 MiB",
-       hwm < rss_start + BUDGET + (384 << 20),
-       f"VmHWM {hwm >> 20} MiB, start RSS {rss_start >> 20} MiB, budget {BUDGET >> 20} MiB")
+# Sessions hold at most the budget, gRPC's buffers (refused messages included, overlapping or
+# not) at most --transport-memory; 64 MiB of slack for engine transients charged after their
+# stage and the allocator. Anything unbounded (a declared 1e8 vertices) is GBs.
+record(A, "server peak memory (VmHWM)", "< start RSS + budget + transport memory + 64 MiB",
+       hwm < rss_start + BUDGET + TRANSPORT + (64 << 20),
+       f"VmHWM {hwm >> 20} MiB, start RSS {rss_start >> 20} MiB, budget {BUDGET >> 20} MiB, "
+       f"transport memory {TRANSPORT >> 20} MiB")
 record(A, "server alive after every case", "alive", alive(), "alive" if alive() else "dead")
 
 with open(rows_file, "w") as out:

@@ -9,11 +9,11 @@ source "$(dirname "$0")/harness.bash" "$@"
 source "$(dirname "$0")/service_harness.bash"
 root=$(cd "$(dirname "$0")/../.." && pwd)
 export PYTHONPATH="$(dirname "$bin")/../python:$root/client/python"
-export BUDGET=$((64 << 20)) QCAP=20000 SCAP=1000 MAX_FACES=200000
+export BUDGET=$((64 << 20)) QCAP=20000 SCAP=1000 MAX_FACES=200000 TRANSPORT=$((64 << 20))
 printf 'aaaaaaaaaaaaaaaaaaaaaaaa alice\nbbbbbbbbbbbbbbbbbbbbbbbb bob\n' >"$tmp/tokens"
 start_server --tokens-file "$tmp/tokens" --memory-budget "$BUDGET" --max-upload-bytes $((128 << 20)) \
   --max-query-points "$QCAP" --max-sources-per-call "$SCAP" --max-mesh-faces "$MAX_FACES" \
-  --log-format json
+  --transport-memory "$TRANSPORT" --log-format json
 main_addr=$addr main_pid=$server_pid
 start_server --session-ttl 1
 "$py" "$(dirname "$0")/service_hostile.py" "$main_addr" "$addr" "$main_pid" "$data" \
