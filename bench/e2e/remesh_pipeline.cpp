@@ -63,6 +63,14 @@ int main(int argc, char** argv) {
   std::printf(
       "  output %zu triangles, %.0f triangles/s; Hausdorff %.3f %% of D (%zu + %zu samples)\n",
       triangles, triangles / pipeline, 100.0 * q.hausdorff, q.samples_forward, q.samples_backward);
+  // Quality and operator figures, so that a speed change can be checked for the same result.
+  const auto& rs = out.outcome.result.stats;
+  std::printf(
+      "  alpha min %.4f mean %.4f, min angle %.2f deg; passes %zu, splits %zu, collapses %zu, "
+      "flips %zu, moves %zu; split %.3f s, collapse %.3f s, flip %.3f s, smooth %.3f s\n",
+      q.alpha_min, q.alpha_mean, q.min_angle_degrees, rs.passes, rs.splits, rs.collapses, rs.flips,
+      rs.smoothing_moves, rs.seconds_split, rs.seconds_collapse, rs.seconds_flip,
+      rs.seconds_smooth);
   const std::string name = file.substr(file.find_last_of('/') + 1);
   if (auto it = kMmgs.find(name); it != kMmgs.end()) {
     const PeerRow& m = it->second;
