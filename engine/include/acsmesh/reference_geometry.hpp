@@ -78,6 +78,10 @@ class ReferenceGeometry {
   // Nearest point of the input triangles to p (local search from hint, else global). Thread safe.
   SurfaceProjection closest_on_input(const Eigen::Vector3d& p,
                                      std::uint32_t hint_triangle = kNoTriangle) const;
+  // Whether closest_on_input(p, hint) lies within `tolerance` of p; stops searching at the first
+  // input triangle found within it. Thread safe.
+  bool near_input(const Eigen::Vector3d& p, double tolerance,
+                  std::uint32_t hint_triangle = kNoTriangle) const;
   // Projection of p onto feature curve `curve` on its fitted curve; falls back to the polyline.
   // hint_segment (a previous CurveProjection::segment) makes it a local walk along the chain.
   CurveProjection project_to_curve(std::uint32_t curve, const Eigen::Vector3d& p,

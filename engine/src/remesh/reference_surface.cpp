@@ -2,6 +2,7 @@
 // a fallback to the nearest point of the input triangles.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "acsmesh/triangle_bvh.hpp"
@@ -17,45 +18,70 @@ struct Candidate {
   Eigen::Vector3d q = Eigen::Vector3d::Zero();
 };
 
+// Descent over vertex-adjacent input triangles from `hint` towards the nearest one. Returns
+// false when it did not settle within its step limit (the caller then searches globally).
+// `stop` is asked after each vertex ring and ends the walk early when it says so.
+// (Templated on the data type: ReferenceGeometry::Data is private to the class.)
+template <typename Data, typename Stop>
+bool descend(const Data& d, const Eigen::Vector3d& p, std::uint32_t hint, Candidate& best,
+             Stop&& stop) {
+  auto eval = [&](std::uint32_t t) {
+    const auto& tri = d.triangles[t];
+    const SurfacePoint sp =
+        closest_point_on_triangle(p, d.points[tri[0]], d.points[tri[1]], d.points[tri[2]]);
+    // Ties go to the lower triangle index so that results do not depend on visiting order.
+    if (sp.squared_distance < best.d2 || (sp.squared_distance == best.d2 && t < best.t)) {
+      best.d2 = sp.squared_distance;
+      best.t = t;
+      best.q = sp.point;
+    }
+  };
+  eval(hint);
+  if (stop(best)) return true;
+  // Every triangle around a vertex in `done` has been evaluated already: evaluating it again
+  // cannot change `best`, so a step only looks at the rings of vertices new to the walk.
+  std::array<std::uint32_t, 6> done{};
+  int n_done = 0;
+  auto is_done = [&](std::uint32_t v) {
+    for (int i = 0; i < n_done; ++i) {
+      if (done[i] == v) return true;
+    }
+    return false;
+  };
+  constexpr int kMaxSteps = 256;
+  for (int step = 0; step < kMaxSteps; ++step) {
+    const std::uint32_t current = best.t;
+    const auto& ct = d.triangles[current];
+    // Keep only the previous centre's vertices that are still corners of this one.
+    int kept = 0;
+    for (int i = 0; i < n_done; ++i) {
+      if (done[i] == ct[0] || done[i] == ct[1] || done[i] == ct[2]) done[kept++] = done[i];
+    }
+    n_done = kept;
+    for (std::uint32_t v : ct) {
+      if (is_done(v)) continue;
+      for (std::uint32_t k = d.vertex_triangle_start[v]; k < d.vertex_triangle_start[v + 1]; ++k) {
+        const std::uint32_t t = d.vertex_triangles[k];
+        const auto& tri = d.triangles[t];
+        if (is_done(tri[0]) || is_done(tri[1]) || is_done(tri[2])) continue;
+        eval(t);
+      }
+      done[n_done++] = v;
+      if (stop(best)) return true;
+    }
+    if (best.t == current) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 SurfaceProjection ReferenceGeometry::closest_on_input(const Eigen::Vector3d& p,
                                                       std::uint32_t hint) const {
   const Data& d = *d_;
-  auto eval = [&](std::uint32_t t, Candidate& best) {
-    const auto& tri = d.triangles[t];
-    const SurfacePoint sp =
-        closest_point_on_triangle(p, d.points[tri[0]], d.points[tri[1]], d.points[tri[2]]);
-    const Eigen::Vector3d& q = sp.point;
-    const double d2 = sp.squared_distance;
-    // Ties go to the lower triangle index so that results do not depend on visiting order.
-    if (d2 < best.d2 || (d2 == best.d2 && t < best.t)) {
-      best.d2 = d2;
-      best.t = t;
-      best.q = q;
-      return true;
-    }
-    return false;
-  };
   Candidate best;
-  bool local = hint < d.triangles.size();
-  if (local) {
-    // Descent over vertex-adjacent triangles: from the hint towards the nearest triangle.
-    eval(hint, best);
-    constexpr int kMaxSteps = 256;
-    int steps = 0;
-    for (; steps < kMaxSteps; ++steps) {
-      const std::uint32_t current = best.t;
-      for (std::uint32_t v : d.triangles[current]) {
-        for (std::uint32_t k = d.vertex_triangle_start[v]; k < d.vertex_triangle_start[v + 1];
-             ++k) {
-          eval(d.vertex_triangles[k], best);
-        }
-      }
-      if (best.t == current) break;
-    }
-    if (steps == kMaxSteps) local = false;
-  }
+  const bool local = hint < d.triangles.size() &&
+                     descend(d, p, hint, best, [](const Candidate&) { return false; });
   if (!local && d.bvh && !d.bvh->empty()) {
     const SurfacePoint sp = d.bvh->closest_point(p);
     best.q = sp.point;
@@ -68,6 +94,18 @@ SurfaceProjection ReferenceGeometry::closest_on_input(const Eigen::Vector3d& p,
   r.normal = best.t != kNoTriangle ? d.triangle_normals[best.t] : Eigen::Vector3d::UnitZ();
   r.on_patch = false;
   return r;
+}
+
+bool ReferenceGeometry::near_input(const Eigen::Vector3d& p, double tolerance,
+                                   std::uint32_t hint) const {
+  const Data& d = *d_;
+  // The local minimum closest_on_input settles on is no farther than any triangle the walk
+  // has seen, so one seen within the tolerance answers the question.
+  auto within = [&](const Candidate& c) { return std::sqrt(c.d2) <= tolerance; };
+  Candidate best;
+  if (hint < d.triangles.size() && descend(d, p, hint, best, within)) return within(best);
+  if (!d.bvh || d.bvh->empty()) return within(best);
+  return std::sqrt(d.bvh->closest_point(p).squared_distance) <= tolerance;
 }
 
 SurfaceProjection ReferenceGeometry::project_to_surface(const Eigen::Vector3d& p,

@@ -121,8 +121,7 @@ bool RemeshState::feature_chord_ok(std::uint32_t curve, const Eigen::Vector3d& a
 
 bool RemeshState::near_input(const Eigen::Vector3d& q, std::uint32_t hint) const {
   if (!(p.hausdorff_tolerance > 0)) return true;
-  const SurfaceProjection c = ref.closest_on_input(q, hint);
-  return (c.point - q).norm() <= p.hausdorff_tolerance;
+  return ref.near_input(q, p.hausdorff_tolerance, hint);
 }
 
 VertexData RemeshState::make_vertex_data(const Eigen::Vector3d& q, const Eigen::Vector3d& normal,
