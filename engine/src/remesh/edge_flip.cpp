@@ -6,7 +6,11 @@
 // index order, for determinism.
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <limits>
+#include <vector>
 
 #include "remesh/remesh_state.hpp"
 
@@ -19,17 +23,36 @@ constexpr int kMaxSweeps = 3;
 constexpr double kValenceFlipKeep = 0.8;  // a valence flip keeps at least this share of α
 constexpr double kGoodPair = 0.9;         // α above which the α rule alone cannot gain much
 
-// Distance of a vertex's valence from the regular one (corners are not counted).
-int valence_excess(const RemeshState& s, OpenMesh::VertexHandle v, int change) {
-  if (s.vd(v).corner) return 0;
-  const int target = s.mesh.is_boundary(v) ? 4 : 6;
-  return std::abs(static_cast<int>(s.mesh.valence(v)) + change - target);
+// Distance of a valence from the regular one (corners are not counted).
+int valence_excess(bool corner, bool boundary, int valence) {
+  if (corner) return 0;
+  return std::abs(valence - (boundary ? 4 : 6));
 }
 
 }  // namespace
 
 std::size_t flip_edges(RemeshState& s) {
   TriMesh& m = s.mesh;
+  // Valences and face α are looked up several times per edge and sweep: kept per vertex/face
+  // here and updated by each flip (no vertex moves while flipping).
+  std::vector<int> valence(m.n_vertices());
+  std::vector<std::uint8_t> regular(m.n_vertices());  // bit 0: corner, bit 1: boundary
+  for (auto v : m.vertices()) {
+    if (m.status(v).deleted()) continue;
+    valence[v.idx()] = static_cast<int>(m.valence(v));
+    regular[v.idx()] = (s.vd(v).corner ? 1 : 0) | (m.is_boundary(v) ? 2 : 0);
+  }
+  auto excess = [&](OpenMesh::VertexHandle v, int change) {
+    const std::uint8_t r = regular[v.idx()];
+    return valence_excess((r & 1) != 0, (r & 2) != 0, valence[v.idx()] + change);
+  };
+  constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> alpha(m.n_faces(), kUnknown);
+  auto face_alpha = [&](OpenMesh::FaceHandle f) {
+    double& a = alpha[f.idx()];
+    if (std::isnan(a)) a = s.face_alpha(f);
+    return a;
+  };
   std::size_t flips = 0;
   for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
     std::size_t this_sweep = 0;
@@ -39,12 +62,10 @@ std::size_t flip_edges(RemeshState& s) {
       const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
       const auto c = m.to_vertex_handle(m.next_halfedge_handle(h));
       const auto d = m.to_vertex_handle(m.next_halfedge_handle(o));
-      const int now = valence_excess(s, a, 0) + valence_excess(s, b, 0) + valence_excess(s, c, 0) +
-                      valence_excess(s, d, 0);
-      const int then = valence_excess(s, a, -1) + valence_excess(s, b, -1) +
-                       valence_excess(s, c, 1) + valence_excess(s, d, 1);
-      const double before =
-          std::min(s.face_alpha(m.face_handle(h)), s.face_alpha(m.face_handle(o)));
+      const int now = excess(a, 0) + excess(b, 0) + excess(c, 0) + excess(d, 0);
+      const int then = excess(a, -1) + excess(b, -1) + excess(c, 1) + excess(d, 1);
+      const auto fh = m.face_handle(h), fo = m.face_handle(o);
+      const double before = std::min(face_alpha(fh), face_alpha(fo));
       // Good pairs are left alone unless the valences improve (saves most evaluations).
       if (before > kGoodPair && then >= now) continue;
       const Eigen::Vector3d pa = s.pos(a), pb = s.pos(b), pc = s.pos(c), pd = s.pos(d);
@@ -62,6 +83,13 @@ std::size_t flip_edges(RemeshState& s) {
       if (!m.is_flip_ok(e)) continue;
       if (!s.near_input(0.5 * (pc + pd), s.vd(c).triangle)) continue;
       m.flip(e);
+      --valence[a.idx()];
+      --valence[b.idx()];
+      ++valence[c.idx()];
+      ++valence[d.idx()];
+      // The flip keeps the two face handles but gives them new corners.
+      alpha[fh.idx()] = kUnknown;
+      alpha[fo.idx()] = kUnknown;
       ++this_sweep;
     }
     flips += this_sweep;
