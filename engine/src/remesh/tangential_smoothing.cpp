@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <limits>
 #include <vector>
 
 #include "remesh/remesh_state.hpp"
@@ -20,13 +22,28 @@ constexpr double kQualityFloor = 0.4;  // moves may trade quality above this for
 constexpr double kRelaxation = 0.5;
 constexpr double kSettled = 0.01;
 
+// α of the faces known so far in this sweep (NaN: not yet computed). A kept move stores the
+// α its check computed: triangle_ok's α of an accepted triangle is face_alpha's, bit for bit
+// (same corner order and sums; the normal's scale does not change a clearly positive sign).
+struct FaceAlphaCache {
+  std::vector<double> alpha;
+  std::vector<double> pending;  // α of v's faces after the move being tried, in vf order
+
+  double get(const RemeshState& s, OpenMesh::FaceHandle f) {
+    double& a = alpha[f.idx()];
+    if (std::isnan(a)) a = s.face_alpha(f);
+    return a;
+  }
+};
+
 bool try_move(RemeshState& s, OpenMesh::VertexHandle v, const Eigen::Vector3d& q,
-              const VertexData& dq) {
+              const VertexData& dq, FaceAlphaCache& cache) {
   TriMesh& m = s.mesh;
   if (!s.near_input(q, dq.triangle)) return false;
   double old_worst = 2.0, new_worst = 2.0;
+  cache.pending.clear();
   for (auto f : m.vf_range(v)) {
-    old_worst = std::min(old_worst, s.face_alpha(f));
+    old_worst = std::min(old_worst, cache.get(s, f));
     std::array<Eigen::Vector3d, 3> ps;
     std::array<const VertexData*, 3> ds;
     int k = 0;
@@ -38,6 +55,7 @@ bool try_move(RemeshState& s, OpenMesh::VertexHandle v, const Eigen::Vector3d& q
     double a;
     if (!s.triangle_ok(ps[0], ps[1], ps[2], *ds[0], *ds[1], *ds[2], a)) return false;
     new_worst = std::min(new_worst, a);
+    cache.pending.push_back(a);
   }
   if (new_worst < std::min(old_worst, kQualityFloor)) return false;
   // A curve vertex's feature edges must not cut the curve (a sharp turn of a boundary).
@@ -55,6 +73,8 @@ bool try_move(RemeshState& s, OpenMesh::VertexHandle v, const Eigen::Vector3d& q
   }
   m.set_point(v, TriMesh::Point(q.x(), q.y(), q.z()));
   s.vd(v) = dq;
+  std::size_t i = 0;
+  for (auto f : m.vf_range(v)) cache.alpha[f.idx()] = cache.pending[i++];
   return true;
 }
 
@@ -63,6 +83,8 @@ bool try_move(RemeshState& s, OpenMesh::VertexHandle v, const Eigen::Vector3d& q
 std::size_t smooth_vertices(RemeshState& s) {
   TriMesh& m = s.mesh;
   std::size_t moves = 0;
+  FaceAlphaCache cache;
+  cache.alpha.assign(m.n_faces(), std::numeric_limits<double>::quiet_NaN());
   for (auto v : m.vertices()) {
     if (m.status(v).deleted() || m.is_isolated(v)) continue;
     const VertexData& d = s.vd(v);
@@ -102,7 +124,7 @@ std::size_t smooth_vertices(RemeshState& s) {
       dq = s.make_vertex_data(q, sp.normal, sp.triangle, kNoCurve, kNoSegment);
     }
     if (!q.allFinite() || (q - p).squaredNorm() == 0) continue;
-    if (try_move(s, v, q, dq)) ++moves;
+    if (try_move(s, v, q, dq, cache)) ++moves;
   }
   return moves;
 }
