@@ -66,7 +66,7 @@ void initialise(remesh_ops::RemeshState& s, const TriangulatedMesh& start) {
   for (auto v : m.vertices()) {
     remesh_ops::VertexData& d = s.vd(v);
     const Eigen::Vector3d p = s.pos(v);
-    d.tinv = s.cs.metric_at(p).inverse_length_form();
+    d.tinv = s.tinv_at(p);
     Eigen::Vector3d n = Eigen::Vector3d::Zero();
     for (auto f : m.vf_range(v)) {
       auto it = m.cfv_iter(f);

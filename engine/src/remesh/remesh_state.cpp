@@ -2,6 +2,8 @@
 
 #include "remesh/remesh_state.hpp"
 
+#include <Eigen/LU>
+
 #include <algorithm>
 #include <cmath>
 
@@ -23,6 +25,20 @@ RemeshState::RemeshState(TriMesh m, const ReferenceGeometry& reference, const Co
   mesh.request_face_normals();
   mesh.add_property(vdata);
   mesh.add_property(edata);
+}
+
+Eigen::Matrix3d RemeshState::tinv_at(const Eigen::Vector3d& q) const {
+  // The closed-form 3×3 inverse of the SPD T is several times cheaper than
+  // Metric::inverse_length_form's eigendecomposition and agrees with it to rounding for the
+  // anisotropies a metric has; the eigendecomposition stays as the fallback.
+  const Metric metric = cs.metric_at(q);
+  const Eigen::Matrix3d& t = metric.length_form();
+  const double det = t.determinant();
+  if (det > 0 && std::isfinite(det)) {
+    const Eigen::Matrix3d inv = t.inverse();
+    if (inv.allFinite()) return 0.5 * (inv + inv.transpose());
+  }
+  return metric.inverse_length_form();
 }
 
 double RemeshState::edge_length(OpenMesh::EdgeHandle e) const {
@@ -128,7 +144,7 @@ VertexData RemeshState::make_vertex_data(const Eigen::Vector3d& q, const Eigen::
                                          std::uint32_t triangle, std::uint32_t curve,
                                          std::uint32_t segment) const {
   VertexData d;
-  d.tinv = cs.metric_at(q).inverse_length_form();
+  d.tinv = tinv_at(q);
   d.normal = normal;
   d.triangle = triangle;
   d.curve = curve;

@@ -63,6 +63,8 @@ class RemeshState {
     const Eigen::Vector3d e = b - a;
     return 0.5 * ((ta * e).norm() + (tb * e).norm());
   }
+  // T⁻¹ of the metric at q.
+  Eigen::Matrix3d tinv_at(const Eigen::Vector3d& q) const;
   double edge_length(OpenMesh::EdgeHandle e) const;
   // Metric quality α = 4√3·A/Σℓ² with the mean T⁻¹ of the corners; signed by the reference
   // normal (negative when the triangle faces against it).
