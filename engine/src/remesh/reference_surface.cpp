@@ -20,7 +20,7 @@ struct Candidate {
 
 // Descent over vertex-adjacent input triangles from `hint` towards the nearest one. Returns
 // false when it did not settle within its step limit (the caller then searches globally).
-// `stop` is asked after each vertex ring and ends the walk early when it says so.
+// `stop` is asked whenever `best` improves and ends the walk early when it says so.
 // (Templated on the data type: ReferenceGeometry::Data is private to the class.)
 template <typename Data, typename Stop>
 bool descend(const Data& d, const Eigen::Vector3d& p, std::uint32_t hint, Candidate& best,
@@ -34,7 +34,9 @@ bool descend(const Data& d, const Eigen::Vector3d& p, std::uint32_t hint, Candid
       best.d2 = sp.squared_distance;
       best.t = t;
       best.q = sp.point;
+      return true;
     }
+    return false;
   };
   eval(hint);
   if (stop(best)) return true;
@@ -64,10 +66,9 @@ bool descend(const Data& d, const Eigen::Vector3d& p, std::uint32_t hint, Candid
         const std::uint32_t t = d.vertex_triangles[k];
         const auto& tri = d.triangles[t];
         if (is_done(tri[0]) || is_done(tri[1]) || is_done(tri[2])) continue;
-        eval(t);
+        if (eval(t) && stop(best)) return true;
       }
       done[n_done++] = v;
-      if (stop(best)) return true;
     }
     if (best.t == current) return true;
   }
