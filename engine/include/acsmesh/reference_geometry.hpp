@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -98,6 +99,8 @@ class ReferenceGeometry {
   std::uint32_t triangle_count() const;
   // Unit normal of input triangle t.
   Eigen::Vector3d triangle_normal(std::uint32_t t) const;
+  // All unit triangle normals, indexed by triangle (for callers that test them in inner loops).
+  std::span<const Eigen::Vector3d> triangle_normals() const;
   double diagonal() const;
   const ReferenceStats& stats() const;
 

@@ -158,6 +158,9 @@ std::uint32_t ReferenceGeometry::triangle_count() const {
 Eigen::Vector3d ReferenceGeometry::triangle_normal(std::uint32_t t) const {
   return d_->triangle_normals.at(t);
 }
+std::span<const Eigen::Vector3d> ReferenceGeometry::triangle_normals() const {
+  return d_->triangle_normals;
+}
 double ReferenceGeometry::diagonal() const {
   return d_->diagonal;
 }

@@ -18,7 +18,8 @@ RemeshState::RemeshState(TriMesh m, const ReferenceGeometry& reference, const Co
       cos_max_normal_angle(std::cos(params.max_normal_angle_degrees * M_PI / 180.0)),
       feature_chord_tolerance(params.hausdorff_tolerance > 0
                                   ? params.hausdorff_tolerance
-                                  : params.feature_chord_relative * reference.diagonal()) {
+                                  : params.feature_chord_relative * reference.diagonal()),
+      triangle_normals(reference.triangle_normals()) {
   mesh.request_vertex_status();
   mesh.request_edge_status();
   mesh.request_face_status();
@@ -81,7 +82,8 @@ bool RemeshState::triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b
   for (const VertexData* d : {&da, &db, &dc}) {
     if (n.dot(d->normal) <= 0) return false;
     const bool free_vertex = !d->corner && d->curve == kNoCurve;
-    if (free_vertex && d->triangle != kNoTriangle && n.dot(ref.triangle_normal(d->triangle)) <= 0) {
+    if (free_vertex && d->triangle < triangle_normals.size() &&
+        n.dot(triangle_normals[d->triangle]) <= 0) {
       return false;
     }
   }

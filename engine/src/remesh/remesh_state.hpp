@@ -40,7 +40,8 @@ class RemeshState {
   const ControlSpace& cs;
   const RemeshParameters& p;
   double cos_max_normal_angle;
-  double feature_chord_tolerance;             // absolute, see RemeshParameters
+  double feature_chord_tolerance;                     // absolute, see RemeshParameters
+  std::span<const Eigen::Vector3d> triangle_normals;  // ref.triangle_normals(), looked up often
   std::vector<Eigen::Vector3d> input_points;  // of the triangulated input (curve chains index it)
   OpenMesh::VPropHandleT<VertexData> vdata;
   OpenMesh::EPropHandleT<EdgeData> edata;
