@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "prep_test_support.hpp"
@@ -57,6 +58,26 @@ TEST(RemeshReference, LocalSearchFromAHintMatchesTheGlobalSearch) {
     const SurfaceProjection global = ref.closest_on_input(q);
     const SurfaceProjection local = ref.closest_on_input(q, tri(rng));
     EXPECT_NEAR((local.point - q).norm(), (global.point - q).norm(), 1e-12);
+  }
+}
+
+// near_input stops at the first triangle within the tolerance; its answer must still be the
+// one the full descent gives, also at tolerances right at the found distance.
+TEST(RemeshReference, NearInputAgreesWithTheClosestPoint) {
+  auto p = testing::uniform_pipeline(testing::icosphere(1.0, 3, 0.2), 0.1);
+  const ReferenceGeometry& ref = *p.reference;
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<std::uint32_t> tri(0, ref.triangle_count() - 1);
+  std::normal_distribution<double> g(0, 1);
+  std::uniform_real_distribution<double> radius(0.9, 1.1);
+  for (int i = 0; i < 300; ++i) {
+    Eigen::Vector3d q(g(rng), g(rng), g(rng));
+    q = q.normalized() * radius(rng);
+    const std::uint32_t hint = i % 3 == 0 ? kNoTriangle : tri(rng);
+    const double d = (ref.closest_on_input(q, hint).point - q).norm();
+    for (double tol : {0.5 * d, d, std::nextafter(d, 0.0), 1.5 * d, 1e-3, 0.05}) {
+      EXPECT_EQ(ref.near_input(q, tol, hint), d <= tol) << "point " << i << " tolerance " << tol;
+    }
   }
 }
 
