@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -40,6 +42,15 @@ double collapse_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h) {
   const Eigen::Vector3d p1 = s.pos(v1);
   const VertexData& d1 = s.vd(v1);
   const bool feature_edge = s.is_feature(m.edge_handle(h));
+  // No new edge may be long enough to need a split: the cheapest test, so it goes first (the
+  // result is the same in any order, every test only rejects).
+  for (auto hh : m.voh_range(v0)) {
+    const auto w = m.to_vertex_handle(hh);
+    if (w == v1) continue;
+    const double limit = s.is_feature(m.edge_handle(hh)) || feature_edge ? s.p.split_length_boundary
+                                                                         : s.p.split_length;
+    if (RemeshState::metric_length(d1.tinv, s.vd(w).tinv, p1, s.pos(w)) > limit) return -1.0;
+  }
   double worst = 2.0;
   for (auto f : m.vf_range(v0)) {
     std::array<OpenMesh::VertexHandle, 3> vs;
@@ -60,15 +71,12 @@ double collapse_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h) {
     if (!s.triangle_ok(ps[0], ps[1], ps[2], *ds[0], *ds[1], *ds[2], q)) return -1.0;
     worst = std::min(worst, q);
   }
-  // No new edge may be long enough to need a split, nor leave the input.
+  // No new edge may leave the input.
   for (auto hh : m.voh_range(v0)) {
     const auto w = m.to_vertex_handle(hh);
     if (w == v1) continue;
     const auto e = m.edge_handle(hh);
-    const double limit =
-        s.is_feature(e) || feature_edge ? s.p.split_length_boundary : s.p.split_length;
     const Eigen::Vector3d pw = s.pos(w);
-    if (RemeshState::metric_length(d1.tinv, s.vd(w).tinv, p1, pw) > limit) return -1.0;
     if (!s.near_input(0.5 * (p1 + pw), d1.triangle)) return -1.0;
     // v0's other curve edge becomes v1-w: it must not cut the curve.
     if (feature_edge && s.is_feature(e) &&
@@ -123,14 +131,19 @@ std::size_t collapse_short_edges(RemeshState& s) {
   for (const auto& [length, index] : queue) {
     const OpenMesh::EdgeHandle e(index);
     if (m.status(e).deleted() || s.edge_length(e) >= threshold(e)) continue;
-    const double before = current_quality(s, m.halfedge_handle(e, 0));
+    // The current worst α only matters for a collapse below the quality floor: computed then.
+    double before = std::numeric_limits<double>::quiet_NaN();
+    auto quality_before = [&] {
+      if (std::isnan(before)) before = current_quality(s, m.halfedge_handle(e, 0));
+      return before;
+    };
     OpenMesh::HalfedgeHandle chosen;
     double chosen_quality = -1.0;
     for (int side = 0; side < 2; ++side) {
       const auto h = m.halfedge_handle(e, side);
       if (!features_allow(s, h) || !topology_allows(s, h)) continue;
       const double q = collapse_quality(s, h);
-      if (q < 0 || (q < s.p.min_quality && q <= before)) continue;
+      if (q < 0 || (q < s.p.min_quality && q <= quality_before())) continue;
       if (q > chosen_quality) {
         chosen = h;
         chosen_quality = q;
