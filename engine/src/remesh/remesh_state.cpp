@@ -2,6 +2,8 @@
 
 #include "remesh/remesh_state.hpp"
 
+#include <Eigen/LU>
+
 #include <algorithm>
 #include <cmath>
 
@@ -16,13 +18,28 @@ RemeshState::RemeshState(TriMesh m, const ReferenceGeometry& reference, const Co
       cos_max_normal_angle(std::cos(params.max_normal_angle_degrees * M_PI / 180.0)),
       feature_chord_tolerance(params.hausdorff_tolerance > 0
                                   ? params.hausdorff_tolerance
-                                  : params.feature_chord_relative * reference.diagonal()) {
+                                  : params.feature_chord_relative * reference.diagonal()),
+      triangle_normals(reference.triangle_normals()) {
   mesh.request_vertex_status();
   mesh.request_edge_status();
   mesh.request_face_status();
   mesh.request_face_normals();
   mesh.add_property(vdata);
   mesh.add_property(edata);
+}
+
+Eigen::Matrix3d RemeshState::tinv_at(const Eigen::Vector3d& q) const {
+  // The closed-form 3×3 inverse of the SPD T is several times cheaper than
+  // Metric::inverse_length_form's eigendecomposition and agrees with it to rounding for the
+  // anisotropies a metric has; the eigendecomposition stays as the fallback.
+  const Metric metric = cs.metric_at(q);
+  const Eigen::Matrix3d& t = metric.length_form();
+  const double det = t.determinant();
+  if (det > 0 && std::isfinite(det)) {
+    const Eigen::Matrix3d inv = t.inverse();
+    if (inv.allFinite()) return 0.5 * (inv + inv.transpose());
+  }
+  return metric.inverse_length_form();
 }
 
 double RemeshState::edge_length(OpenMesh::EdgeHandle e) const {
@@ -65,7 +82,8 @@ bool RemeshState::triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b
   for (const VertexData* d : {&da, &db, &dc}) {
     if (n.dot(d->normal) <= 0) return false;
     const bool free_vertex = !d->corner && d->curve == kNoCurve;
-    if (free_vertex && d->triangle != kNoTriangle && n.dot(ref.triangle_normal(d->triangle)) <= 0) {
+    if (free_vertex && d->triangle < triangle_normals.size() &&
+        n.dot(triangle_normals[d->triangle]) <= 0) {
       return false;
     }
   }
@@ -121,15 +139,14 @@ bool RemeshState::feature_chord_ok(std::uint32_t curve, const Eigen::Vector3d& a
 
 bool RemeshState::near_input(const Eigen::Vector3d& q, std::uint32_t hint) const {
   if (!(p.hausdorff_tolerance > 0)) return true;
-  const SurfaceProjection c = ref.closest_on_input(q, hint);
-  return (c.point - q).norm() <= p.hausdorff_tolerance;
+  return ref.near_input(q, p.hausdorff_tolerance, hint);
 }
 
 VertexData RemeshState::make_vertex_data(const Eigen::Vector3d& q, const Eigen::Vector3d& normal,
                                          std::uint32_t triangle, std::uint32_t curve,
                                          std::uint32_t segment) const {
   VertexData d;
-  d.tinv = cs.metric_at(q).inverse_length_form();
+  d.tinv = tinv_at(q);
   d.normal = normal;
   d.triangle = triangle;
   d.curve = curve;

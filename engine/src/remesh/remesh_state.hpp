@@ -40,7 +40,8 @@ class RemeshState {
   const ControlSpace& cs;
   const RemeshParameters& p;
   double cos_max_normal_angle;
-  double feature_chord_tolerance;             // absolute, see RemeshParameters
+  double feature_chord_tolerance;                     // absolute, see RemeshParameters
+  std::span<const Eigen::Vector3d> triangle_normals;  // ref.triangle_normals(), looked up often
   std::vector<Eigen::Vector3d> input_points;  // of the triangulated input (curve chains index it)
   OpenMesh::VPropHandleT<VertexData> vdata;
   OpenMesh::EPropHandleT<EdgeData> edata;
@@ -63,6 +64,8 @@ class RemeshState {
     const Eigen::Vector3d e = b - a;
     return 0.5 * ((ta * e).norm() + (tb * e).norm());
   }
+  // T⁻¹ of the metric at q.
+  Eigen::Matrix3d tinv_at(const Eigen::Vector3d& q) const;
   double edge_length(OpenMesh::EdgeHandle e) const;
   // Metric quality α = 4√3·A/Σℓ² with the mean T⁻¹ of the corners; signed by the reference
   // normal (negative when the triangle faces against it).
