@@ -161,7 +161,7 @@ TEST(PrepCleanup, RejectsCoordinatesWhoseExtentOverflows) {
 }
 
 TEST(PrepCleanup, RejectsMeshScalesOutsideTheSupportedRange) {
-  for (double scale : {1e-70, 1e70}) {
+  for (double scale : {1e-200, 1e-70, 1e70, 1e200}) {
     PolygonSoup s = make_cube();
     for (auto& p : s.points) p *= scale;
     try {

@@ -95,7 +95,8 @@ double referenced_diagonal(const PolygonSoup& soup, const char* source) {
       hi = hi.cwiseMax(p);
     }
   }
-  const double diagonal = soup.corners.empty() ? 0.0 : (hi - lo).norm();
+  // stableNorm: the squared extent of a 1e200 or 1e-200 mesh leaves the double range.
+  const double diagonal = soup.corners.empty() ? 0.0 : (hi - lo).stableNorm();
   // Finite coordinates near ±DBL_MAX can still overflow the extent (found by fuzzing: an
   // infinite diagonal made the welding tolerance infinite and its cell index NaN).
   if (!std::isfinite(diagonal)) {
