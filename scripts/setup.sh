@@ -21,6 +21,10 @@ if [ "${ACSMESH_SETUP:-all}" != "build" ]; then
   if ! command -v kubectl >/dev/null; then packages+=(kubernetes-client); fi
 fi
 
+# CGAL for the side-by-side benchmark only (bench/cgal, -DACSMESH_BUILD_CGAL_BENCH=ON):
+# ACSMESH_WITH_CGAL=1 adds it; nothing else needs it.
+if [ "${ACSMESH_WITH_CGAL:-0}" = "1" ]; then packages+=(libcgal-dev); fi
+
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
