@@ -37,7 +37,7 @@ for t in $targets; do
   regressions="$root/fuzz/regressions/$t"
   if [ -d "$regressions" ] && [ -n "$(ls -A "$regressions")" ]; then
     echo "== $t: replaying $(ls "$regressions" | wc -l) reproducers =="
-    if ! "$bin" "$regressions"/* >"$build/$t.replay.log" 2>&1; then
+    if ! "$bin" -timeout=10 "$regressions"/* >"$build/$t.replay.log" 2>&1; then
       tail -40 "$build/$t.replay.log"
       failed+=("$t (reproducer)")
       continue
