@@ -101,11 +101,15 @@ std::optional<std::size_t> SessionStore::close(const std::string& id, const std:
   // Wait for a running call, then free what the session held.
   std::lock_guard session_lock(s->mutex);
   s->closed = true;
+  return release(*s);
+}
+
+std::size_t SessionStore::release(Session& s) {
   std::lock_guard charge_lock(charge_mutex_);
-  const std::size_t bytes = s->memory_bytes.exchange(0);
+  const std::size_t bytes = s.memory_bytes.exchange(0);
   in_use_ -= bytes;
   released_ += bytes;
-  s->state = SessionState{};
+  s.state = SessionState{};
   return bytes;
 }
 
@@ -117,11 +121,7 @@ void SessionStore::discard(Session& s) {
     }
   }
   s.closed = true;
-  std::lock_guard charge_lock(charge_mutex_);
-  const std::size_t bytes = s.memory_bytes.exchange(0);
-  in_use_ -= bytes;
-  released_ += bytes;
-  s.state = SessionState{};
+  release(s);
 }
 
 std::vector<std::shared_ptr<Session>> SessionStore::list(const std::string& owner) {
@@ -173,11 +173,7 @@ std::size_t SessionStore::expire_idle(Clock::time_point now) {
   }
   for (auto& s : expired) {
     std::lock_guard session_lock(s->mutex);
-    std::lock_guard charge_lock(charge_mutex_);
-    const std::size_t bytes = s->memory_bytes.exchange(0);
-    in_use_ -= bytes;
-    released_ += bytes;
-    s->state = SessionState{};
+    release(*s);
   }
   return expired.size();
 }

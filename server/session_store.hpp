@@ -95,6 +95,10 @@ class SessionStore {
   std::size_t take_released_bytes() { return released_.exchange(0); }
 
  private:
+  // Frees what a removed session held and uncharges it (the caller holds its mutex or owns it
+  // alone); returns the bytes released.
+  std::size_t release(Session& s);
+
   SessionLimits limits_;
   std::mutex mutex_;  // guards sessions_ (never held while waiting for a session mutex)
   std::map<std::string, std::shared_ptr<Session>> sessions_;
