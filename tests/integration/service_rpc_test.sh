@@ -53,6 +53,51 @@ check "finer at the source" "$py" -c "
 import sys
 q=[float(x) for x in open('$tmp/q1.txt').read().split()]
 sys.exit(0 if q[8] < $h1 and q[8] <= 1.5 * $hs else 1)"
+# The intersection-update contract: an anisotropic source, rotated against the axes, finer than
+# the field in one direction and coarser in another; the field queried at it afterwards is the
+# intersection of the field queried there before with the source (lengths of 200 directions
+# within 3 %; source and field before differ by far more in both directions).
+echo "0 0.05 0" >"$tmp/pa.txt"
+"$bin" query "$s" "$tmp/pa.txt" "${a[@]}" >"$tmp/qa0.txt"
+"$py" - "$tmp/qa0.txt" "$tmp/srca.txt" <<'PY'
+import math, sys
+t = [float(x) for x in open(sys.argv[1]).read().split()]
+h = min(t[0], t[3], t[5])  # a size of the field there (diagonal of the length form)
+c, s = math.cos(0.5), math.sin(0.5)
+# T = R diag(h/4, 3h, h/2) R^T, R a rotation by 0.5 rad about z; upper triangle xx xy xz yy yz zz.
+a, b, z = h / 4, 3 * h, h / 2
+open(sys.argv[2], "w").write("0 0.05 0 %r %r 0 %r 0 %r\n" % (
+    c * c * a + s * s * b, c * s * (a - b), s * s * a + c * c * b, z))
+PY
+"$bin" sources add "$s" "$tmp/srca.txt" "${a[@]}" >/dev/null
+"$bin" query "$s" "$tmp/pa.txt" "${a[@]}" >"$tmp/qa1.txt"
+check "the field at an added source is its intersection with the field before" "$py" - \
+  "$tmp/qa0.txt" "$tmp/srca.txt" "$tmp/qa1.txt" <<'PY'
+import sys
+import numpy as np
+def length_form(v):
+    xx, xy, xz, yy, yz, zz = v
+    return np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+def tensor(t):  # M = T^-2
+    ti = np.linalg.inv(t)
+    return ti @ ti
+m0 = tensor(length_form([float(x) for x in open(sys.argv[1]).read().split()]))
+ms = tensor(length_form([float(x) for x in open(sys.argv[2]).read().split()[3:]]))
+m1 = tensor(length_form([float(x) for x in open(sys.argv[3]).read().split()]))
+# Simultaneous reduction: in the eigenbasis P of M0^-1 Ms both are diagonal; keep the larger.
+_, p = np.linalg.eig(np.linalg.solve(m0, ms))
+p = np.real(p)
+lam = np.maximum(np.einsum("ji,jk,ki->i", p, m0, p), np.einsum("ji,jk,ki->i", p, ms, p))
+pinv = np.linalg.inv(p)
+mi = pinv.T @ np.diag(lam) @ pinv
+u = np.random.default_rng(1).normal(size=(200, 3))
+u /= np.linalg.norm(u, axis=1)[:, None]
+ratio = np.sqrt(np.einsum("ij,jk,ik->i", u, m1, u) / np.einsum("ij,jk,ik->i", u, mi, u))
+src = np.sqrt(np.einsum("ij,jk,ik->i", u, ms, u) / np.einsum("ij,jk,ik->i", u, m0, u))
+print(f"length ratio queried / intersection: {ratio.min():.4f}..{ratio.max():.4f}; "
+      f"source / before: {src.min():.3f}..{src.max():.3f}")
+sys.exit(0 if ratio.min() > 0.97 and ratio.max() < 1.03 and src.min() < 0.9 and src.max() > 1.1 else 1)
+PY
 # Frame form: sizes and orthonormal directions.
 echo "0.1 0 0 $hs $hs $hs 1 0 0 0 1 0 0 0 1" >"$tmp/srcf.txt"
 "$bin" sources add "$s" "$tmp/srcf.txt" --form frame "${a[@]}" >/dev/null
