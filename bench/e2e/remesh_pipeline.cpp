@@ -2,7 +2,8 @@
 // memory, output triangles per second and the measured quality (exact two-sided Hausdorff),
 // one process per run so that peak memory is the run's own. With --hausdorff 1e-3 its rows
 // compare with the mmgs rows of ../shared/research/peer-baselines.md (also printed).
-// Usage: bench_remesh_pipeline [--hausdorff TOL] [--threads N] [--samples N] FILE
+// Usage: bench_remesh_pipeline [--hausdorff TOL] [--curvature-ratio GC] [--threads N]
+//                              [--samples N] FILE
 #include <sys/resource.h>
 
 #include <chrono>
@@ -42,6 +43,8 @@ int main(int argc, char** argv) {
   acsmesh::PipelineParameters p;
   app.add_option("file", file, "Mesh file")->required();
   app.add_option("--hausdorff", p.hausdorff, "Tolerance relative to D (0 = off)");
+  app.add_option("--curvature-ratio", p.curvature_ratio,
+                 "γc (0 = the pipeline's default: 0.15, or 0.5 with --hausdorff)");
   app.add_option("--threads", p.threads, "Worker threads (0 = all)");
   app.add_option("--samples", p.quality.hausdorff_samples, "Hausdorff samples per side");
   CLI11_PARSE(app, argc, argv);
@@ -52,8 +55,9 @@ int main(int argc, char** argv) {
   const auto& q = out.outcome.quality;
   const std::size_t triangles = out.outcome.result.mesh.n_faces();
   double pipeline = 0.0, quality = 0.0;
-  std::printf("%s (%zu input faces), hausdorff tolerance %g·D\n", file.c_str(),
-              out.prepared.mesh.n_faces(), p.hausdorff);
+  std::printf("%s (%zu input faces), hausdorff tolerance %g·D, curvature ratio %g\n",
+              file.c_str(), out.prepared.mesh.n_faces(), p.hausdorff,
+              p.effective_curvature_ratio());
   for (const auto& [stage, seconds] : out.outcome.quality.stage_seconds) {
     std::printf("  %-14s %8.3f s\n", stage.c_str(), seconds);
     (stage == "quality" ? quality : pipeline) += seconds;
