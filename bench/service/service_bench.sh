@@ -2,7 +2,8 @@
 # End-to-end figures of the service path on loopback, in one run: remesh through the server vs
 # in-process on the same mesh (overhead), upload throughput and Draco vs binary PLY bytes for
 # the same mesh, and QueryMetric throughput for 1 M points through the CLI client.
-# Usage: bench/service/service_bench.sh BUILD_DIR MESH [MESH...]   (BUILD_DIR with the server)
+# Usage: [REPEAT=N] bench/service/service_bench.sh BUILD_DIR MESH [MESH...]   (BUILD_DIR with the
+# server; REPEAT alternating remesh pairs per mesh, medians reported, default 1)
 set -euo pipefail
 build=$1
 shift
@@ -32,17 +33,29 @@ print(f"{r.ru_utime + r.ru_stime:.3f}")' "$@"
 for mesh in "$@"; do
   name=$(basename "$mesh")
   echo "== $name"
-  t0=$(now); local_cpu=$(cpu_of "$bin/acsmesh" remesh "$mesh" -o "$tmp/local.obj" --quiet); t1=$(now)
-  c0=$(server_cpu)
-  client_cpu=$(cpu_of "$bin/acsmesh" remesh "$mesh" -o "$tmp/remote.obj" --server "$addr" --quiet)
-  t2=$(now); c1=$(server_cpu)
-  local_s=$(secs "$t0" "$t1"); remote_s=$(secs "$t1" "$t2")
-  remote_cpu=$("$py" -c "print(f'{$client_cpu + $c1 - $c0:.3f}')")
-  echo "remesh in-process ${local_s} s, through the service ${remote_s} s (both with the" \
-    "quality report), overhead $("$py" -c "print(f'{100 * ($remote_s / $local_s - 1):.1f}')") %"
-  echo "  CPU: in-process ${local_cpu} s, service ${remote_cpu} s (client ${client_cpu} s +" \
-    "server $("$py" -c "print(f'{$c1 - $c0:.3f}')") s), overhead" \
-    "$("$py" -c "print(f'{100 * ($remote_cpu / $local_cpu - 1):.1f}')") %"
+  # REPEAT pairs, in-process and service alternating so that a change of load hits both; the
+  # medians are the figures.
+  : >"$tmp/pairs.txt"
+  for _ in $(seq "${REPEAT:-1}"); do
+    t0=$(now); local_cpu=$(cpu_of "$bin/acsmesh" remesh "$mesh" -o "$tmp/local.obj" --quiet); t1=$(now)
+    c0=$(server_cpu)
+    client_cpu=$(cpu_of "$bin/acsmesh" remesh "$mesh" -o "$tmp/remote.obj" --server "$addr" --quiet)
+    t2=$(now); c1=$(server_cpu)
+    echo "$(secs "$t0" "$t1") $(secs "$t1" "$t2") $local_cpu $client_cpu $("$py" -c "print($c1 - $c0)")" \
+      >>"$tmp/pairs.txt"
+  done
+  "$py" - "$tmp/pairs.txt" <<'PY'
+import statistics, sys
+rows = [list(map(float, l.split())) for l in open(sys.argv[1])]
+med = [statistics.median(c) for c in zip(*rows)]
+lw, rw, lc, cc, sc = med
+print(f"remesh in-process {lw:.3f} s, through the service {rw:.3f} s (both with the quality "
+      f"report; median of {len(rows)}), overhead {100 * (rw / lw - 1):.1f} %")
+print(f"  CPU: in-process {lc:.3f} s, service {cc + sc:.3f} s (client {cc:.3f} s + server "
+      f"{sc:.3f} s), overhead {100 * ((cc + sc) / lc - 1):.1f} %")
+for r in rows:
+    print(f"  pair: in-process {r[0]:.3f} s, service {r[1]:.3f} s ({100 * (r[1] / r[0] - 1):+.1f} %)")
+PY
 
   s=$("$bin/acsmesh" session create --server "$addr" --id-only)
   t0=$(now); "$bin/acsmesh" upload "$s" "$mesh" --server "$addr" >/dev/null; t1=$(now)
