@@ -8,8 +8,10 @@
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -35,6 +37,17 @@ const std::map<std::string, PeerRow> kMmgs = {
     {"bunny_loop2.ply", {9.56, 252, 30002, 0.192}},
 };
 
+// Peak resident memory so far, from /proc (VmHWM): read when a stage starts, it is the peak of
+// the stages before, so the growth between two readings belongs to one stage.
+double high_water_mb() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;  // in kB
+  }
+  return 0.0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -50,7 +63,14 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   const auto t0 = std::chrono::steady_clock::now();
-  acsmesh::PipelineOutput out = acsmesh::run_remesh_pipeline(acsmesh::read_mesh_file(file), p);
+  // Peak memory when each stage starts (the stage before it ends there).
+  std::vector<std::pair<acsmesh::PipelineStage, double>> peaks;
+  const auto progress = [&](acsmesh::PipelineStage stage, double) {
+    if (peaks.empty() || peaks.back().first != stage) peaks.emplace_back(stage, high_water_mb());
+    return true;
+  };
+  acsmesh::PipelineOutput out =
+      acsmesh::run_remesh_pipeline(acsmesh::read_mesh_file(file), p, progress);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto& q = out.outcome.quality;
   const std::size_t triangles = out.outcome.result.mesh.n_faces();
@@ -62,6 +82,9 @@ int main(int argc, char** argv) {
     std::printf("  %-14s %8.3f s\n", stage.c_str(), seconds);
     (stage == "quality" ? quality : pipeline) += seconds;
   }
+  std::printf("  peak memory at the start of each stage:");
+  for (const auto& [stage, mb] : peaks) std::printf(" %s %.0f MB,", acsmesh::to_string(stage), mb);
+  std::printf(" end %.0f MB\n", high_water_mb());
   std::printf("  pipeline (without quality) %.3f s, wall incl. reading %.3f s, peak %.0f MB\n",
               pipeline, wall - quality, peak_rss_mb());
   std::printf(
