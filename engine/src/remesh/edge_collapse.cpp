@@ -17,10 +17,7 @@
 
 namespace acsmesh::remesh_ops {
 
-namespace {
-
-// Whether removing from_vertex(h) into to_vertex(h) respects the features.
-bool features_allow(const RemeshState& s, OpenMesh::HalfedgeHandle h) {
+bool collapse_features_allow(const RemeshState& s, OpenMesh::HalfedgeHandle h) {
   const TriMesh& m = s.mesh;
   const auto v0 = m.from_vertex_handle(h), v1 = m.to_vertex_handle(h);
   const VertexData& d0 = s.vd(v0);
@@ -35,8 +32,7 @@ bool features_allow(const RemeshState& s, OpenMesh::HalfedgeHandle h) {
   return d0.curve == kNoCurve;
 }
 
-// The quality of the worst triangle once v0 is moved to v1's place, or −1 when invalid.
-double collapse_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h) {
+double collapse_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h, double length_scale) {
   const TriMesh& m = s.mesh;
   const auto v0 = m.from_vertex_handle(h), v1 = m.to_vertex_handle(h);
   const Eigen::Vector3d p1 = s.pos(v1);
@@ -47,8 +43,9 @@ double collapse_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h) {
   for (auto hh : m.voh_range(v0)) {
     const auto w = m.to_vertex_handle(hh);
     if (w == v1) continue;
-    const double limit = s.is_feature(m.edge_handle(hh)) || feature_edge ? s.p.split_length_boundary
-                                                                         : s.p.split_length;
+    const double limit =
+        length_scale * (s.is_feature(m.edge_handle(hh)) || feature_edge ? s.p.split_length_boundary
+                                                                        : s.p.split_length);
     if (RemeshState::metric_length(d1.tinv, s.vd(w).tinv, p1, s.pos(w)) > limit) return -1.0;
   }
   double worst = 2.0;
@@ -87,6 +84,8 @@ double collapse_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h) {
   return worst;
 }
 
+namespace {
+
 // The worst α of the faces around v0 and v1 now.
 double current_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h) {
   const TriMesh& m = s.mesh;
@@ -97,9 +96,9 @@ double current_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h) {
   return worst;
 }
 
-// A collapse that would leave two triangles back to back (closed tetrahedron, or a valence-3
-// vertex next to the edge on both sides) is refused: is_collapse_ok accepts those.
-bool topology_allows(RemeshState& s, OpenMesh::HalfedgeHandle h) {
+}  // namespace
+
+bool collapse_topology_allows(RemeshState& s, OpenMesh::HalfedgeHandle h) {
   TriMesh& m = s.mesh;
   if (!m.is_collapse_ok(h)) return false;
   const auto v0 = m.from_vertex_handle(h), v1 = m.to_vertex_handle(h);
@@ -113,7 +112,25 @@ bool topology_allows(RemeshState& s, OpenMesh::HalfedgeHandle h) {
   return true;
 }
 
-}  // namespace
+void collapse_edge(RemeshState& s, OpenMesh::HalfedgeHandle h) {
+  TriMesh& m = s.mesh;
+  // The two edges of each removed triangle merge into one: keep the feature data of either.
+  const auto v0 = m.from_vertex_handle(h), v1 = m.to_vertex_handle(h);
+  std::array<std::pair<OpenMesh::VertexHandle, EdgeData>, 2> merged;
+  int n_merged = 0;
+  for (auto hh : {h, m.opposite_halfedge_handle(h)}) {
+    if (m.is_boundary(hh)) continue;
+    const auto opp = m.to_vertex_handle(m.next_halfedge_handle(hh));
+    const auto e0 = m.edge_handle(m.find_halfedge(v0, opp));
+    const auto e1 = m.edge_handle(m.find_halfedge(v1, opp));
+    merged[n_merged++] = std::make_pair(opp, s.is_feature(e1) ? s.ed(e1) : s.ed(e0));
+  }
+  m.collapse(h);
+  for (int i = 0; i < n_merged; ++i) {
+    const auto hh = m.find_halfedge(v1, merged[i].first);
+    if (hh.is_valid()) s.ed(m.edge_handle(hh)) = merged[i].second;
+  }
+}
 
 std::size_t collapse_short_edges(RemeshState& s) {
   TriMesh& m = s.mesh;
@@ -141,7 +158,7 @@ std::size_t collapse_short_edges(RemeshState& s) {
     double chosen_quality = -1.0;
     for (int side = 0; side < 2; ++side) {
       const auto h = m.halfedge_handle(e, side);
-      if (!features_allow(s, h) || !topology_allows(s, h)) continue;
+      if (!collapse_features_allow(s, h) || !collapse_topology_allows(s, h)) continue;
       const double q = collapse_quality(s, h);
       if (q < 0 || (q < s.p.min_quality && q <= quality_before())) continue;
       if (q > chosen_quality) {
@@ -150,22 +167,7 @@ std::size_t collapse_short_edges(RemeshState& s) {
       }
     }
     if (!chosen.is_valid()) continue;
-    // The two edges of each removed triangle merge into one: keep the feature data of either.
-    const auto v0 = m.from_vertex_handle(chosen), v1 = m.to_vertex_handle(chosen);
-    std::array<std::pair<OpenMesh::VertexHandle, EdgeData>, 2> merged;
-    int n_merged = 0;
-    for (auto hh : {chosen, m.opposite_halfedge_handle(chosen)}) {
-      if (m.is_boundary(hh)) continue;
-      const auto opp = m.to_vertex_handle(m.next_halfedge_handle(hh));
-      const auto e0 = m.edge_handle(m.find_halfedge(v0, opp));
-      const auto e1 = m.edge_handle(m.find_halfedge(v1, opp));
-      merged[n_merged++] = std::make_pair(opp, s.is_feature(e1) ? s.ed(e1) : s.ed(e0));
-    }
-    m.collapse(chosen);
-    for (int i = 0; i < n_merged; ++i) {
-      const auto hh = m.find_halfedge(v1, merged[i].first);
-      if (hh.is_valid()) s.ed(m.edge_handle(hh)) = merged[i].second;
-    }
+    collapse_edge(s, chosen);
     ++collapses;
   }
   return collapses;

@@ -12,9 +12,6 @@
 
 namespace acsmesh::remesh_ops {
 
-namespace {
-
-// Places the new vertex of edge e: on the edge's curve for a feature edge, else on the surface.
 bool place_split_vertex(const RemeshState& s, OpenMesh::EdgeHandle e, Eigen::Vector3d& q,
                         VertexData& d) {
   const auto h = s.mesh.halfedge_handle(e, 0);
@@ -41,7 +38,20 @@ bool place_split_vertex(const RemeshState& s, OpenMesh::EdgeHandle e, Eigen::Vec
   return q.allFinite();
 }
 
-}  // namespace
+void split_edge(RemeshState& s, OpenMesh::EdgeHandle e, const Eigen::Vector3d& q,
+                const VertexData& dq) {
+  TriMesh& m = s.mesh;
+  const EdgeData ed = s.ed(e);
+  const auto h0 = m.halfedge_handle(e, 0);
+  const auto a = m.from_vertex_handle(h0), b = m.to_vertex_handle(h0);
+  const auto v = m.add_vertex(TriMesh::Point(q.x(), q.y(), q.z()));
+  s.vd(v) = dq;
+  m.split(e, v);
+  for (auto out : m.voh_range(v)) {
+    const auto w = m.to_vertex_handle(out);
+    s.ed(m.edge_handle(out)) = (w == a || w == b) ? ed : EdgeData{};
+  }
+}
 
 std::size_t split_long_edges(RemeshState& s) {
   TriMesh& m = s.mesh;
@@ -89,16 +99,7 @@ std::size_t split_long_edges(RemeshState& s) {
       }
     }
     if (!ok) continue;
-    const EdgeData ed = s.ed(e);
-    const auto h0 = m.halfedge_handle(e, 0);
-    const auto a = m.from_vertex_handle(h0), b = m.to_vertex_handle(h0);
-    const auto v = m.add_vertex(TriMesh::Point(q.x(), q.y(), q.z()));
-    s.vd(v) = dq;
-    m.split(e, v);
-    for (auto out : m.voh_range(v)) {
-      const auto w = m.to_vertex_handle(out);
-      s.ed(m.edge_handle(out)) = (w == a || w == b) ? ed : EdgeData{};
-    }
+    split_edge(s, e, q, dq);
     ++splits;
   }
   return splits;

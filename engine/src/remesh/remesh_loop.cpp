@@ -140,6 +140,9 @@ RemeshResult remesh(const TriangulatedMesh& start, const ReferenceGeometry& refe
     if (static_cast<double>(splits + collapses) <= kConvergedShare * s.mesh.n_edges()) break;
   }
 
+  // The few triangles the loop's rules leave far below the α aim (docs/remeshing.md).
+  remesh_ops::clean_low_quality(s);
+
   RemeshResult r;
   s.compact();
   TriMesh& m = s.mesh;

@@ -95,5 +95,29 @@ std::size_t split_long_edges(RemeshState& s);
 std::size_t collapse_short_edges(RemeshState& s);
 std::size_t flip_edges(RemeshState& s);
 std::size_t smooth_vertices(RemeshState& s);
+// After the loop: triangles below the α aim are flipped, collapsed or have a vertex moved,
+// worst first, when the worst α around them rises (low_quality_cleanup.cpp).
+std::size_t clean_low_quality(RemeshState& s);
+
+// Split steps shared by split_long_edges and the cleanup (edge_split.cpp).
+// Places the new vertex of edge e: on the edge's curve for a feature edge, else on the surface.
+bool place_split_vertex(const RemeshState& s, OpenMesh::EdgeHandle e, Eigen::Vector3d& q,
+                        VertexData& d);
+// Splits e at q, the two halves keeping e's feature data.
+void split_edge(RemeshState& s, OpenMesh::EdgeHandle e, const Eigen::Vector3d& q,
+                const VertexData& dq);
+
+// Collapse checks shared by collapse_short_edges and the cleanup (edge_collapse.cpp).
+// Whether removing from_vertex(h) into to_vertex(h) respects the features.
+bool collapse_features_allow(const RemeshState& s, OpenMesh::HalfedgeHandle h);
+// OpenMesh's link condition, and no two triangles left back to back (closed tetrahedron, or a
+// valence-3 vertex next to the edge on both sides): is_collapse_ok accepts those.
+bool collapse_topology_allows(RemeshState& s, OpenMesh::HalfedgeHandle h);
+// The worst α of the triangles once from_vertex(h) is moved to to_vertex(h)'s place, or −1 when
+// a guard fails; a new edge may be at most length_scale × the split length.
+double collapse_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h,
+                        double length_scale = 1.0);
+// Collapses h, keeping the feature data of the edges that merge.
+void collapse_edge(RemeshState& s, OpenMesh::HalfedgeHandle h);
 
 }  // namespace acsmesh::remesh_ops

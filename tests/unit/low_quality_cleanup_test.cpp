@@ -1,0 +1,72 @@
+// The low-quality cleanup after the remeshing loop: with no loop pass at all (max_passes 0) it
+// alone must remove deliberate slivers of a flat plate (a cap on the boundary, a cap inside, a
+// needle) while keeping the boundary, its corners and the plane.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "remesh_test_support.hpp"
+
+namespace acsmesh {
+namespace {
+
+// A 1×1 grid plate (spacing 0.1, two triangles a cell) with three vertices moved to make
+// slivers: one right beside the bottom boundary (caps on a feature edge, which no flip may
+// cut), one almost on an interior diagonal (caps), one almost onto its neighbour (a needle).
+PolygonSoup plate_with_slivers() {
+  const int n = 10;
+  PolygonSoup soup;
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) soup.points.emplace_back(0.1 * i, 0.1 * j, 0.0);
+  }
+  auto at = [&](int i, int j) -> Eigen::Vector3d& { return soup.points[j * (n + 1) + i]; };
+  at(3, 1) = Eigen::Vector3d(0.25, 0.004, 0.0);   // over the boundary edge (2,0)-(3,0)
+  at(5, 5) = Eigen::Vector3d(0.455, 0.545, 0.0);  // 0.007 from the diagonal (4,5)-(5,6)
+  at(7, 6) = Eigen::Vector3d(0.795, 0.6, 0.0);    // 0.005 from (8,6)
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const std::uint32_t a = j * (n + 1) + i, b = a + 1, c = a + n + 2, d = a + n + 1;
+      const std::uint32_t t0[3] = {a, b, c}, t1[3] = {a, c, d};
+      soup.add_face(t0);
+      soup.add_face(t1);
+    }
+  }
+  return soup;
+}
+
+TEST(RemeshCleanup, RemovesSliversAndKeepsTheBoundary) {
+  auto p = testing::uniform_pipeline(plate_with_slivers(), 0.12);
+  ASSERT_LT(testing::min_alpha(p.triangles.mesh, *p.cs, *p.reference), 0.1);
+  RemeshParameters params;
+  params.max_passes = 0;  // the cleanup alone
+  const RemeshResult out = testing::run_remesh(p, params);
+  const TriMesh& m = out.mesh;
+  EXPECT_GE(testing::min_alpha(m, *p.cs, *p.reference), 0.2);
+  EXPECT_EQ(testing::boundary_loops(m), 1);
+  EXPECT_EQ(testing::euler_characteristic(m), 1);
+  // The four plate corners stay corners, in place; every vertex stays in the plane and in the
+  // square, and boundary vertices stay on the square's sides.
+  std::size_t corners = 0;
+  for (auto v : m.vertices()) {
+    const auto q = m.point(v);
+    EXPECT_EQ(q[2], 0.0);
+    EXPECT_GE(q[0], -1e-12);
+    EXPECT_LE(q[0], 1 + 1e-12);
+    EXPECT_GE(q[1], -1e-12);
+    EXPECT_LE(q[1], 1 + 1e-12);
+    if (out.vertex_flags[v.idx()] & kVertexCorner) {
+      ++corners;
+      EXPECT_TRUE((q[0] == 0 || q[0] == 1) && (q[1] == 0 || q[1] == 1)) << q;
+    }
+    if (m.is_boundary(v)) {
+      const double side =
+          std::min({std::abs(q[0]), std::abs(q[1]), std::abs(q[0] - 1), std::abs(q[1] - 1)});
+      EXPECT_LE(side, 1e-12) << q;
+    }
+  }
+  EXPECT_EQ(corners, 4u);
+}
+
+}  // namespace
+}  // namespace acsmesh
