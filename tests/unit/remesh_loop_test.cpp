@@ -144,8 +144,8 @@ TEST(RemeshLoop, CamelheadKeepsItsBoundaryLoops) {
   EXPECT_EQ(boundary_loops(out.mesh), loops);
   EXPECT_EQ(euler_characteristic(out.mesh), euler_characteristic(p.prepared.mesh));
   EXPECT_GE(testing::share_in_range(out.mesh, *p.cs), 0.9);
-  // Known gap (docs/remeshing.md): a few dozen triangles of α < 0.2 remain in one band of the
-  // camel's neck, most beside sharp feature lines; none is inverted.
+  // Known gap (docs/remeshing.md): about 20 triangles of α < 0.2 remain, between sharp input
+  // curves that meet at 0.49° at two corners of the camel's neck; none is inverted.
   std::size_t low = 0;
   EXPECT_GT(testing::min_alpha(out.mesh, *p.cs, *p.reference, 0.2, &low), 0.0);
   EXPECT_LE(low, out.mesh.n_faces() / 1000);
