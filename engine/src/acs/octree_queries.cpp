@@ -6,8 +6,9 @@
 #include <array>
 #include <bit>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
-#include <vector>
+#include <utility>
 
 #include "acsmesh/metric_interpolation.hpp"
 #include "acsmesh/octree_control_space.hpp"
@@ -86,24 +87,35 @@ void OctreeControlSpace::metric_at(std::span<const Eigen::Vector3d> p, std::span
     return;
   }
   // Visit the points in Morton order (10 bits per axis, one LSD radix sort of 3 passes) so that
-  // consecutive queries share leaves and nodes in cache, then scatter the results back.
-  std::vector<Eigen::Vector3d> g(n);
-  std::vector<std::uint64_t> order(n), tmp(n);
+  // consecutive queries share leaves and nodes in cache, then scatter the results back. Only
+  // the keys are buffered (16 bytes a point, uninitialised): a one-shot call pays a page fault
+  // per fresh 4 KiB (~12 us on this VM), so the lattice points are recomputed from p rather
+  // than buffered (24 bytes a point; that buffer cost ~40 ms of a 0.2 s call). The keys only
+  // order the work, so they come from a multiply instead of to_lattice's divisions.
+  const auto scratch = std::make_unique_for_overwrite<std::uint64_t[]>(2 * n);
+  std::uint64_t* order = scratch.get();
+  std::uint64_t* tmp = order + n;
   const double scale =
       1023.0 / static_cast<double>(std::max({d.extent[0], d.extent[1], d.extent[2]}));
+  const Eigen::Vector3d lo = d.box.min();
+  const Eigen::Vector3d key_scale = scale * d.unit.cwiseInverse();
   for (std::size_t i = 0; i < n; ++i) {
-    g[i] = d.to_lattice(p[i]);
     std::uint64_t m = 0;
-    for (int k = 0; k < 3; ++k) m |= spread_bits(static_cast<std::uint32_t>(g[i](k) * scale)) << k;
+    for (int k = 0; k < 3; ++k) {
+      const double v = (p[i](k) - lo(k)) * key_scale(k);
+      // NaN and points outside the box clamp like to_lattice does.
+      const auto c = static_cast<std::uint32_t>(v > 0.0 ? (v < 1023.0 ? v : 1023.0) : 0.0);
+      m |= spread_bits(c) << k;
+    }
     order[i] = (m << 32) | i;
   }
   for (int pass = 0; pass < 3; ++pass) {
     const int shift = 32 + 10 * pass;
     std::array<std::uint32_t, 1025> count{};
-    for (std::uint64_t v : order) ++count[((v >> shift) & 1023u) + 1];
+    for (std::size_t i = 0; i < n; ++i) ++count[((order[i] >> shift) & 1023u) + 1];
     for (int b = 0; b < 1024; ++b) count[b + 1] += count[b];
-    for (std::uint64_t v : order) tmp[count[(v >> shift) & 1023u]++] = v;
-    order.swap(tmp);
+    for (std::size_t i = 0; i < n; ++i) tmp[count[(order[i] >> shift) & 1023u]++] = order[i];
+    std::swap(order, tmp);
   }
   // Descend from the deepest cell the point shares with the previous one: in Morton order
   // that is usually the leaf itself or its parent, so most queries cost no descent at all.
@@ -114,6 +126,7 @@ void OctreeControlSpace::metric_at(std::span<const Eigen::Vector3d> p, std::span
   constexpr std::size_t kBlock = 32;
   std::array<std::int32_t, acs::kMaxLevels + 1> path{};
   std::array<std::int32_t, kBlock> leaves{};
+  std::array<Eigen::Vector3d, kBlock> gb;
   std::int32_t leaf = -1;
   int leaf_level = 0;
   std::uint32_t prev[3] = {0, 0, 0};
@@ -121,8 +134,8 @@ void OctreeControlSpace::metric_at(std::span<const Eigen::Vector3d> p, std::span
     const std::size_t m = std::min(kBlock, n - j0);
     for (std::size_t b = 0; b < m; ++b) {
       const std::size_t j = j0 + b;
-      if (j + kBlock < n) __builtin_prefetch(&g[order[j + kBlock] & 0xffffffffu]);
-      const Eigen::Vector3d& gi = g[order[j] & 0xffffffffu];
+      if (j + kBlock < n) __builtin_prefetch(&p[order[j + kBlock] & 0xffffffffu]);
+      const Eigen::Vector3d& gi = gb[b] = d.to_lattice(p[order[j] & 0xffffffffu]);
       std::uint32_t q[3];
       for (int k = 0; k < 3; ++k) {
         const auto c = static_cast<std::uint32_t>(gi(k));
@@ -152,7 +165,14 @@ void OctreeControlSpace::metric_at(std::span<const Eigen::Vector3d> p, std::span
     for (std::size_t b = 0; b < m; ++b) {
       __builtin_prefetch(&out[order[j0 + b] & 0xffffffffu], 1);
       if (b > 0 && leaves[b] == leaves[b - 1]) continue;
-      for (std::int32_t nd : d.cells[leaves[b]].corner) {
+      const acs::Cell& c = d.cells[leaves[b]];
+      if (c.sub >= 0) {
+        const char* sd = reinterpret_cast<const char*>(&d.subdiv[c.sub]);
+        __builtin_prefetch(sd);
+        __builtin_prefetch(sd + 64);
+        __builtin_prefetch(sd + sizeof(acs::Subdivision) - 1);
+      }
+      for (std::int32_t nd : c.corner) {
         const char* t = reinterpret_cast<const char*>(d.t[nd].data());
         __builtin_prefetch(t);
         __builtin_prefetch(t + sizeof(Eigen::Matrix3d) - 1);
@@ -160,7 +180,7 @@ void OctreeControlSpace::metric_at(std::span<const Eigen::Vector3d> p, std::span
     }
     for (std::size_t b = 0; b < m; ++b) {
       const auto i = static_cast<std::size_t>(order[j0 + b] & 0xffffffffu);
-      out[i] = Metric::from_length_form(d.value_in_leaf(leaves[b], g[i]));
+      out[i] = Metric::from_length_form(d.value_in_leaf(leaves[b], gb[b]));
     }
   }
 }

@@ -204,7 +204,8 @@ Eigen::Matrix3d OctreeData::value_in_leaf(std::int32_t leaf, const Eigen::Vector
       dv += t[c.corner[j]];
       ++m;
     }
-    r.noalias() += wi * (t[n] - dv / m);
+    // m is 2, 4 or 8, so the multiply is exact (same bits as dv / m, without 9 divisions).
+    r.noalias() += wi * (t[n] - dv * (1.0 / m));
   }
   return r;
 }
