@@ -40,6 +40,10 @@ std::string spd_problem(const Eigen::Matrix3d& a, double symmetry_tol) {
 }
 
 Metric Metric::from_length_form(const Eigen::Matrix3d& t) {
+  // Values interpolated from symmetric node tensors are symmetric bit for bit, and then
+  // symmetrizing would return the same bits: skip the work (batched queries pass every result
+  // through here).
+  if (t(0, 1) == t(1, 0) && t(0, 2) == t(2, 0) && t(1, 2) == t(2, 1)) return Metric(t);
   return Metric(symmetrized(t));
 }
 
