@@ -16,22 +16,11 @@ namespace {
 // cut), one almost on an interior diagonal (caps), one almost onto its neighbour (a needle).
 PolygonSoup plate_with_slivers() {
   const int n = 10;
-  PolygonSoup soup;
-  for (int j = 0; j <= n; ++j) {
-    for (int i = 0; i <= n; ++i) soup.points.emplace_back(0.1 * i, 0.1 * j, 0.0);
-  }
+  PolygonSoup soup = testing::flat_grid_plate(n, 0.1);
   auto at = [&](int i, int j) -> Eigen::Vector3d& { return soup.points[j * (n + 1) + i]; };
   at(3, 1) = Eigen::Vector3d(0.25, 0.004, 0.0);   // over the boundary edge (2,0)-(3,0)
   at(5, 5) = Eigen::Vector3d(0.455, 0.545, 0.0);  // 0.007 from the diagonal (4,5)-(5,6)
   at(7, 6) = Eigen::Vector3d(0.795, 0.6, 0.0);    // 0.005 from (8,6)
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < n; ++i) {
-      const std::uint32_t a = j * (n + 1) + i, b = a + 1, c = a + n + 2, d = a + n + 1;
-      const std::uint32_t t0[3] = {a, b, c}, t1[3] = {a, c, d};
-      soup.add_face(t0);
-      soup.add_face(t1);
-    }
-  }
   return soup;
 }
 

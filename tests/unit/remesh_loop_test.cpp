@@ -158,20 +158,8 @@ TEST(RemeshLoop, CamelheadKeepsItsBoundaryLoops) {
 TEST(RemeshLoop, BoundaryTurnBelowTheCornerAngleIsNotCut) {
   const int n = 20;
   const double tip = 0.05 * std::tan(25.0 * M_PI / 180.0);
-  PolygonSoup soup;
-  for (int j = 0; j <= n; ++j) {
-    for (int i = 0; i <= n; ++i) {
-      soup.points.emplace_back(0.05 * i, (i == n / 2 && j == 0) ? -tip : 0.05 * j, 0.0);
-    }
-  }
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < n; ++i) {
-      const std::uint32_t a = j * (n + 1) + i, b = a + 1, c = a + n + 2, d = a + n + 1;
-      const std::uint32_t t0[3] = {a, b, c}, t1[3] = {a, c, d};
-      soup.add_face(t0);
-      soup.add_face(t1);
-    }
-  }
+  PolygonSoup soup = testing::flat_grid_plate(n, 0.05);
+  soup.points[n / 2].y() = -tip;  // point (n/2, 0)
   auto p = testing::uniform_pipeline(std::move(soup), 0.2);
   const RemeshParameters params;
   const RemeshResult out = testing::run_remesh(p, params);

@@ -29,6 +29,24 @@ struct RemeshPipeline {
   std::unique_ptr<ReferenceGeometry> reference;
 };
 
+// A flat n×n grid plate in z = 0 with the given spacing, two triangles a cell (diagonal from
+// the cell's min corner); point (i, j) is points[j·(n+1) + i], for tests to move.
+inline PolygonSoup flat_grid_plate(int n, double spacing) {
+  PolygonSoup soup;
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) soup.points.emplace_back(spacing * i, spacing * j, 0.0);
+  }
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const std::uint32_t a = j * (n + 1) + i, b = a + 1, c = a + n + 2, d = a + n + 1;
+      const std::uint32_t t0[3] = {a, b, c}, t1[3] = {a, c, d};
+      soup.add_face(t0);
+      soup.add_face(t1);
+    }
+  }
+  return soup;
+}
+
 // Input prepared, with an isotropic control space asking for size h everywhere.
 inline RemeshPipeline uniform_pipeline(PolygonSoup soup, double h) {
   RemeshPipeline r;

@@ -106,18 +106,24 @@ double collapse_result(RemeshState& s, HH h) {
   return worst;
 }
 
+// The face's three edges by metric length, shortest or longest first (index order breaks ties).
+std::array<OpenMesh::EdgeHandle, 3> edges_by_length(const RemeshState& s, FH f,
+                                                    bool longest_first) {
+  std::array<std::pair<double, int>, 3> keyed;
+  int k = 0;
+  for (auto h : s.mesh.fh_range(f)) {
+    const auto e = s.mesh.edge_handle(h);
+    keyed[k++] = {longest_first ? -s.edge_length(e) : s.edge_length(e), e.idx()};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::array<OpenMesh::EdgeHandle, 3> edges;
+  for (int i = 0; i < 3; ++i) edges[i] = OpenMesh::EdgeHandle(keyed[i].second);
+  return edges;
+}
+
 bool try_collapse(RemeshState& s, FH f) {
   TriMesh& m = s.mesh;
-  // The face's edges, shortest first (index order breaks ties).
-  std::array<std::pair<double, int>, 3> edges;
-  int k = 0;
-  for (auto h : m.fh_range(f)) {
-    const auto e = m.edge_handle(h);
-    edges[k++] = {s.edge_length(e), e.idx()};
-  }
-  std::sort(edges.begin(), edges.end());
-  for (const auto& [length, index] : edges) {
-    const OpenMesh::EdgeHandle e(index);
+  for (const OpenMesh::EdgeHandle e : edges_by_length(s, f, /*longest_first=*/false)) {
     const HH h0 = m.halfedge_handle(e, 0);
     const double before = fan_quality(s, {m.from_vertex_handle(h0), m.to_vertex_handle(h0)});
     HH chosen;
@@ -199,19 +205,8 @@ double move_result(const RemeshState& s, VH v, const Eigen::Vector3d& q, const V
   const TriMesh& m = s.mesh;
   if (!s.near_input(q, dq.triangle)) return -1.0;
   double worst = 2.0;
-  for (auto f : m.vf_range(v)) {
-    std::array<Eigen::Vector3d, 3> ps;
-    std::array<const VertexData*, 3> ds;
-    int k = 0;
-    for (auto w : m.fv_range(f)) {
-      ps[k] = w == v ? q : s.pos(w);
-      ds[k] = w == v ? &dq : &s.vd(w);
-      ++k;
-    }
-    double a;
-    if (!s.triangle_ok(ps[0], ps[1], ps[2], *ds[0], *ds[1], *ds[2], a)) return -1.0;
-    worst = std::min(worst, a);
-  }
+  const auto track = [&](OpenMesh::FaceHandle, double a) { worst = std::min(worst, a); };
+  if (!for_each_moved_face(s, v, q, dq, track)) return -1.0;
   for (auto h : m.voh_range(v)) {
     const EdgeData& ed = s.ed(m.edge_handle(h));
     const VH w = m.to_vertex_handle(h);
@@ -286,17 +281,9 @@ bool try_move(RemeshState& s, FH f) {
 }
 
 bool try_flips(RemeshState& s, FH f) {
-  TriMesh& m = s.mesh;
   // Longest edge first: it is the one a cap lies on.
-  std::array<std::pair<double, int>, 3> edges;
-  int k = 0;
-  for (auto h : m.fh_range(f)) {
-    const auto e = m.edge_handle(h);
-    edges[k++] = {-s.edge_length(e), e.idx()};
-  }
-  std::sort(edges.begin(), edges.end());
-  for (const auto& [length, index] : edges) {
-    if (try_flip(s, OpenMesh::EdgeHandle(index))) return true;
+  for (const OpenMesh::EdgeHandle e : edges_by_length(s, f, /*longest_first=*/true)) {
+    if (try_flip(s, e)) return true;
   }
   return false;
 }

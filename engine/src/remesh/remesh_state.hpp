@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -90,6 +91,28 @@ class RemeshState {
   // Compacts the mesh (handles change; properties follow).
   void compact() { mesh.garbage_collection(); }
 };
+
+// Visits v's faces as they would be with v moved to q: on_face(f, α) for each face that stays
+// valid against the reference; false at the first that does not. Shared by smoothing and the
+// low-quality cleanup, which try vertex moves the same way.
+template <class OnFace>
+bool for_each_moved_face(const RemeshState& s, OpenMesh::VertexHandle v, const Eigen::Vector3d& q,
+                         const VertexData& dq, OnFace&& on_face) {
+  for (auto f : s.mesh.vf_range(v)) {
+    std::array<Eigen::Vector3d, 3> ps;
+    std::array<const VertexData*, 3> ds;
+    int k = 0;
+    for (auto w : s.mesh.fv_range(f)) {
+      ps[k] = w == v ? q : s.pos(w);
+      ds[k] = w == v ? &dq : &s.vd(w);
+      ++k;
+    }
+    double a;
+    if (!s.triangle_ok(ps[0], ps[1], ps[2], *ds[0], *ds[1], *ds[2], a)) return false;
+    on_face(f, a);
+  }
+  return true;
+}
 
 std::size_t split_long_edges(RemeshState& s);
 std::size_t collapse_short_edges(RemeshState& s);

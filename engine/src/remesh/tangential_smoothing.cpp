@@ -42,21 +42,12 @@ bool try_move(RemeshState& s, OpenMesh::VertexHandle v, const Eigen::Vector3d& q
   if (!s.near_input(q, dq.triangle)) return false;
   double old_worst = 2.0, new_worst = 2.0;
   cache.pending.clear();
-  for (auto f : m.vf_range(v)) {
+  const bool valid = for_each_moved_face(s, v, q, dq, [&](OpenMesh::FaceHandle f, double a) {
     old_worst = std::min(old_worst, cache.get(s, f));
-    std::array<Eigen::Vector3d, 3> ps;
-    std::array<const VertexData*, 3> ds;
-    int k = 0;
-    for (auto w : m.fv_range(f)) {
-      ps[k] = w == v ? q : s.pos(w);
-      ds[k] = w == v ? &dq : &s.vd(w);
-      ++k;
-    }
-    double a;
-    if (!s.triangle_ok(ps[0], ps[1], ps[2], *ds[0], *ds[1], *ds[2], a)) return false;
     new_worst = std::min(new_worst, a);
     cache.pending.push_back(a);
-  }
+  });
+  if (!valid) return false;
   if (new_worst < std::min(old_worst, kQualityFloor)) return false;
   // A curve vertex's feature edges must not cut the curve (a sharp turn of a boundary).
   if (dq.curve != kNoCurve) {
