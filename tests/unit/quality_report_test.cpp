@@ -177,6 +177,31 @@ TEST(QualityReport, InvertedTrianglesAreCounted) {
   EXPECT_LT(r.hausdorff, 1e-12);
 }
 
+TEST(QualityReport, AFoldedInputFacetDoesNotInvertTheSurfaceOverIt) {
+  // Input: a unit square's lower triangle, and the upper one folded back over it (its far
+  // corner pulled across the diagonal, just above z = 0), as in camelhead's folded slivers.
+  PolygonSoup input;
+  input.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.4, 0.4, 0.001}};
+  input.add_face(std::array<std::uint32_t, 3>{0, 1, 2});
+  input.add_face(std::array<std::uint32_t, 3>{1, 3, 2});
+  // A small triangle facing up just above the fold: the folded facet is the nearest input
+  // triangle and faces down, the surface around it faces up. The same triangle facing down
+  // away from the fold, over the lower triangle only, is inverted.
+  auto small_triangle = [](double x, double y, bool up) {
+    PolygonSoup r;
+    r.points = {{x, y, 0.01}, {x + 0.05, y, 0.01}, {x + 0.02, y + 0.05, 0.01}};
+    r.add_face(up ? std::array<std::uint32_t, 3>{0, 1, 2} : std::array<std::uint32_t, 3>{0, 2, 1});
+    return to_trimesh(r);
+  };
+  const TriMesh folded = to_trimesh(input);
+  auto inverted = [&](const TriMesh& result) {
+    return measure_quality(result, folded, nullptr, few_samples()).inverted_triangles;
+  };
+  EXPECT_EQ(inverted(small_triangle(0.40, 0.40, true)), 0u);
+  EXPECT_EQ(inverted(small_triangle(0.05, 0.05, true)), 0u);
+  EXPECT_EQ(inverted(small_triangle(0.05, 0.05, false)), 1u);
+}
+
 TEST(QualityReport, DegenerateTrianglesAreCounted) {
   PolygonSoup soup;
   soup.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {2, 0, 0}, {3, 0, 0}, {4, 0, 0}};

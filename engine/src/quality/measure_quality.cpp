@@ -46,13 +46,26 @@ void fill_topology(const TriMesh& mesh, QualityReport& r) {
   r.closed_manifold = manifold && r.boundary_edges == 0 && r.triangles > 0;
 }
 
-// Result triangles whose normal points against the normal of the input triangle nearest to
-// their centroid (an integer sum: the same for any split of the work).
+// Result triangles whose normal points against the input triangle nearest to their centroid:
+// against its own normal and against the area-weighted normals of its corners. The second test
+// keeps a folded input sliver (a facet turned against all its neighbours; camelhead has some)
+// from counting the result triangles that follow the surface around it. An integer sum: the
+// same for any split of the work.
 std::size_t count_inverted(const TriMesh& result, const TriangleBvh& input) {
   std::vector<std::array<Eigen::Vector3d, 3>> corners;
   corners.reserve(result.n_faces());
   for (auto f : result.faces()) corners.push_back(face_corners(result, f));
   if (input.empty()) return 0;
+  auto facet_normal = [&](const std::array<std::uint32_t, 3>& t) -> Eigen::Vector3d {
+    const Eigen::Vector3d a = input.point(t[0]);
+    return (input.point(t[1]) - a).cross(input.point(t[2]) - a);
+  };
+  std::vector<Eigen::Vector3d> vertex_normal(input.point_count(), Eigen::Vector3d::Zero());
+  for (std::size_t i = 0; i < input.triangle_count(); ++i) {
+    const auto& t = input.triangle(i);
+    const Eigen::Vector3d n = facet_normal(t);
+    for (std::uint32_t v : t) vertex_normal[v] += n;
+  }
   return tbb::parallel_reduce(
       tbb::blocked_range<std::size_t>(0, corners.size(), 1024), std::size_t{0},
       [&](const tbb::blocked_range<std::size_t>& r, std::size_t n) {
@@ -61,9 +74,9 @@ std::size_t count_inverted(const TriMesh& result, const TriangleBvh& input) {
           const Eigen::Vector3d normal = (c[1] - c[0]).cross(c[2] - c[0]);
           const SurfacePoint sp = input.closest_point((c[0] + c[1] + c[2]) / 3.0);
           const auto& t = input.triangle(sp.triangle);
-          const Eigen::Vector3d a = input.point(t[0]);
-          const Eigen::Vector3d in_normal = (input.point(t[1]) - a).cross(input.point(t[2]) - a);
-          n += normal.dot(in_normal) < 0;
+          const Eigen::Vector3d around =
+              vertex_normal[t[0]] + vertex_normal[t[1]] + vertex_normal[t[2]];
+          n += normal.dot(facet_normal(t)) < 0 && normal.dot(around) < 0;
         }
         return n;
       },
