@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -795,31 +796,48 @@ grpc::Status RemesherService::QueryMetric(grpc::ServerContext* ctx,
     if (!v1::InterpolationMode_IsValid(req->interpolation())) {
       fail(StatusCode::INVALID_ARGUMENT, "interpolation is an unknown enum value");
     }
-    std::vector<Eigen::Vector3d> p(n);
     for (std::size_t i = 0; i < n; ++i) {
-      p[i] = Eigen::Vector3d(pts[3 * i], pts[3 * i + 1], pts[3 * i + 2]);
-      if (!p[i].allFinite()) fail(StatusCode::INVALID_ARGUMENT, fmt::format("point {} is NaN or infinite", i));
+      if (!(std::isfinite(pts[3 * i]) && std::isfinite(pts[3 * i + 1]) && std::isfinite(pts[3 * i + 2]))) {
+        fail(StatusCode::INVALID_ARGUMENT, fmt::format("point {} is NaN or infinite", i));
+      }
     }
     LockedSession ls = find();
     SessionState& st = ls.state();
     require_control_space(st, /*current=*/false);
-    std::vector<Metric> m(n);
-    st.control_space->metric_at(p, m,
-                                req->interpolation() == v1::INTERPOLATION_MODE_LOG_EUCLIDEAN
-                                    ? InterpolationMode::kLogEuclidean
-                                    : InterpolationMode::kLinear);
+    const InterpolationMode mode = req->interpolation() == v1::INTERPOLATION_MODE_LOG_EUCLIDEAN
+                                       ? InterpolationMode::kLogEuclidean
+                                       : InterpolationMode::kLinear;
+    // In chunks through buffers reused from chunk to chunk: one buffer of n metrics came fresh
+    // from the kernel and faulting its pages cost a third of the call.
+    constexpr std::size_t kChunk = std::size_t{1} << 16;
+    std::vector<Eigen::Vector3d> p;
+    std::vector<Metric> m;
     auto* t = resp->mutable_tensors();
     t->Reserve(static_cast<int>(6 * n));
-    for (const Metric& mi : m) {
-      const Eigen::Matrix3d& lf = mi.length_form();
-      for (double v : {lf(0, 0), lf(0, 1), lf(0, 2), lf(1, 1), lf(1, 2), lf(2, 2)}) t->AddAlreadyReserved(v);
-    }
     if (req->include_frames()) {
+      resp->mutable_sizes()->Reserve(static_cast<int>(3 * n));
+      resp->mutable_directions()->Reserve(static_cast<int>(9 * n));
+    }
+    for (std::size_t first = 0; first < n; first += kChunk) {
+      const std::size_t count = std::min(kChunk, n - first);
+      p.resize(count);
+      m.resize(count);
+      for (std::size_t i = 0; i < count; ++i) {
+        const std::size_t k = 3 * (first + i);
+        p[i] = Eigen::Vector3d(pts[k], pts[k + 1], pts[k + 2]);
+      }
+      st.control_space->metric_at(p, m, mode);
       for (const Metric& mi : m) {
-        const MetricFrame f = mi.frame();
-        for (int a = 0; a < 3; ++a) resp->add_sizes(f.sizes[a]);
-        for (int c = 0; c < 3; ++c) {
-          for (int a = 0; a < 3; ++a) resp->add_directions(f.directions(a, c));
+        const Eigen::Matrix3d& lf = mi.length_form();
+        for (double v : {lf(0, 0), lf(0, 1), lf(0, 2), lf(1, 1), lf(1, 2), lf(2, 2)}) t->AddAlreadyReserved(v);
+      }
+      if (req->include_frames()) {
+        for (const Metric& mi : m) {
+          const MetricFrame f = mi.frame();
+          for (int a = 0; a < 3; ++a) resp->add_sizes(f.sizes[a]);
+          for (int c = 0; c < 3; ++c) {
+            for (int a = 0; a < 3; ++a) resp->add_directions(f.directions(a, c));
+          }
         }
       }
     }

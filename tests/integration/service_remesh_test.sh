@@ -57,4 +57,19 @@ check "service-fixed parameter refused (exit 1)" test $? -eq 1
 check "refusal names the flag" grep -q -- "--layers" "$tmp/e.txt"
 "$bin" remesh "$data/fandisk.off" -o "$tmp/x.obj" --server "$addr" --curvature-ratio 0 2>/dev/null
 check "bad parameter refused before any call (exit 2)" test $? -eq 2
+
+# QueryMetric answers a large call in chunks of 65 536 points through reused buffers: one call
+# of 70 000 points (two chunks, under the default cap) equals 70 calls of 1 000, frames too.
+q=$("$bin" session create --server "$addr" --id-only)
+"$bin" upload "$q" "$data/fandisk.off" --server "$addr" >/dev/null
+"$bin" build-acs "$q" --server "$addr" >/dev/null
+"$py" -c "
+import random
+r = random.Random(3)
+for _ in range(70000): print(*(r.uniform(-1.5, 1.5) for _ in range(3)))" >"$tmp/p70k.txt"
+"$bin" query "$q" "$tmp/p70k.txt" --frames --batch 70000 --server "$addr" >"$tmp/q_one.txt"
+check "one 70 000-point query exit 0" test $? -eq 0
+"$bin" query "$q" "$tmp/p70k.txt" --frames --batch 1000 --server "$addr" >"$tmp/q_many.txt"
+check "one call across chunks equals 70 calls of 1 000" cmp -s "$tmp/q_one.txt" "$tmp/q_many.txt"
+check "70 000 answers" test "$(grep -c . "$tmp/q_one.txt")" -ge 70000
 finish
