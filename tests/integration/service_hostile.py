@@ -350,17 +350,36 @@ slow_ids = [alice.create_session().id for _ in range(8)]
 for sid in slow_ids:
     slow_upload(sid)
     time.sleep(0.15)
-time.sleep(0.5)
-failed = [f for f in slow if f.done() and f.code() == C.RESOURCE_EXHAUSTED]
+
+
+def refused():
+    return [f for f in slow if f.done() and f.code() == C.RESOURCE_EXHAUSTED]
+
+
+# Polled, not slept: on a loaded machine the refusals can take longer than a fixed pause.
+poll_until = time.monotonic() + 20
+while not refused() and time.monotonic() < poll_until:
+    time.sleep(0.1)
+time.sleep(0.5)  # stragglers past the first refusal
+failed = refused()
 ok = 1 <= len(failed) <= 4 and all("memory-budget" in f.details() for f in failed)
 record(U, "8 slow uploads each declaring budget/6", "RESOURCE_EXHAUSTED ~ /memory-budget/ past the "
        "budget", ok, f"{len(failed)} of 8 refused")
 for f in slow:
     f.cancel()
 hold.set()
-time.sleep(1.0)
-mem = [alice.stub.GetSession(pb.GetSessionRequest(session_id=s), metadata=alice._md(s)).memory_bytes
-       for s in slow_ids]
+
+
+def held_memory():
+    return [alice.stub.GetSession(pb.GetSessionRequest(session_id=s),
+                                  metadata=alice._md(s)).memory_bytes for s in slow_ids]
+
+
+poll_until = time.monotonic() + 20
+mem = held_memory()
+while max(mem) > 0 and time.monotonic() < poll_until:
+    time.sleep(0.2)
+    mem = held_memory()
 record(U, "  ... cancelled uploads release their buffers", "memory_bytes 0", max(mem) == 0,
        f"max memory_bytes {max(mem)}")
 for s in slow_ids + [s1, s2]:
