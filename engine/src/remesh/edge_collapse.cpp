@@ -32,7 +32,8 @@ bool collapse_features_allow(const RemeshState& s, OpenMesh::HalfedgeHandle h) {
   return d0.curve == kNoCurve;
 }
 
-double collapse_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h, double length_scale) {
+double collapse_shape_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h,
+                              double length_scale) {
   const TriMesh& m = s.mesh;
   const auto v0 = m.from_vertex_handle(h), v1 = m.to_vertex_handle(h);
   const Eigen::Vector3d p1 = s.pos(v1);
@@ -68,20 +69,33 @@ double collapse_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h, double
     if (!s.triangle_ok(ps[0], ps[1], ps[2], *ds[0], *ds[1], *ds[2], q)) return -1.0;
     worst = std::min(worst, q);
   }
-  // No new edge may leave the input.
+  return worst;
+}
+
+bool collapse_stays_near_input(const RemeshState& s, OpenMesh::HalfedgeHandle h) {
+  const TriMesh& m = s.mesh;
+  const auto v0 = m.from_vertex_handle(h), v1 = m.to_vertex_handle(h);
+  const Eigen::Vector3d p1 = s.pos(v1);
+  const VertexData& d1 = s.vd(v1);
+  const bool feature_edge = s.is_feature(m.edge_handle(h));
   for (auto hh : m.voh_range(v0)) {
     const auto w = m.to_vertex_handle(hh);
     if (w == v1) continue;
     const auto e = m.edge_handle(hh);
     const Eigen::Vector3d pw = s.pos(w);
-    if (!s.near_input(0.5 * (p1 + pw), d1.triangle)) return -1.0;
+    if (!s.near_input(0.5 * (p1 + pw), d1.triangle)) return false;
     // v0's other curve edge becomes v1-w: it must not cut the curve.
     if (feature_edge && s.is_feature(e) &&
         !s.feature_chord_ok(s.ed(e).curve, p1, d1, pw, s.vd(w))) {
-      return -1.0;
+      return false;
     }
   }
-  return worst;
+  return true;
+}
+
+double collapse_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h, double length_scale) {
+  const double q = collapse_shape_quality(s, h, length_scale);
+  return q >= 0 && collapse_stays_near_input(s, h) ? q : -1.0;
 }
 
 namespace {
@@ -154,17 +168,22 @@ std::size_t collapse_short_edges(RemeshState& s) {
       if (std::isnan(before)) before = current_quality(s, m.halfedge_handle(e, 0));
       return before;
     };
-    OpenMesh::HalfedgeHandle chosen;
-    double chosen_quality = -1.0;
+    // The side with the better α among those that pass every test (side 0 on a tie). The
+    // Hausdorff guard, the costly test, runs on the better side first and on the other only
+    // when the better one fails it.
+    std::array<std::pair<OpenMesh::HalfedgeHandle, double>, 2> sides;
+    int n_sides = 0;
     for (int side = 0; side < 2; ++side) {
       const auto h = m.halfedge_handle(e, side);
       if (!collapse_features_allow(s, h) || !collapse_topology_allows(s, h)) continue;
-      const double q = collapse_quality(s, h);
+      const double q = collapse_shape_quality(s, h);
       if (q < 0 || (q < s.p.min_quality && q <= quality_before())) continue;
-      if (q > chosen_quality) {
-        chosen = h;
-        chosen_quality = q;
-      }
+      sides[n_sides++] = {h, q};
+    }
+    if (n_sides == 2 && sides[1].second > sides[0].second) std::swap(sides[0], sides[1]);
+    OpenMesh::HalfedgeHandle chosen;
+    for (int i = 0; i < n_sides && !chosen.is_valid(); ++i) {
+      if (collapse_stays_near_input(s, sides[i].first)) chosen = sides[i].first;
     }
     if (!chosen.is_valid()) continue;
     collapse_edge(s, chosen);

@@ -140,6 +140,11 @@ bool collapse_topology_allows(RemeshState& s, OpenMesh::HalfedgeHandle h);
 // a guard fails; a new edge may be at most length_scale × the split length.
 double collapse_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h,
                         double length_scale = 1.0);
+// Its two halves: the length and triangle tests (the α, or −1), and the Hausdorff and curve
+// chord guards on the new edges (the costly walks).
+double collapse_shape_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h,
+                              double length_scale = 1.0);
+bool collapse_stays_near_input(const RemeshState& s, OpenMesh::HalfedgeHandle h);
 // Collapses h, keeping the feature data of the edges that merge.
 void collapse_edge(RemeshState& s, OpenMesh::HalfedgeHandle h);
 
