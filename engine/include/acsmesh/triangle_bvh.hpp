@@ -9,6 +9,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "acsmesh/mesh_types.hpp"
@@ -36,6 +37,15 @@ class TriangleBvh {
               std::vector<std::array<std::uint32_t, 3>> triangles);
   // All vertices of mesh (same indices) and its non-deleted faces; source_face() maps back.
   explicit TriangleBvh(const TriMesh& mesh);
+  // Indexes arrays the caller owns instead of copying them (large inputs): they must outlive
+  // the BVH unchanged. std::invalid_argument as for the copying constructor.
+  static TriangleBvh viewing(std::span<const Eigen::Vector3d> points,
+                             std::span<const std::array<std::uint32_t, 3>> triangles);
+  // Not copyable (it may view its arrays); moving keeps the views valid.
+  TriangleBvh(const TriangleBvh&) = delete;
+  TriangleBvh& operator=(const TriangleBvh&) = delete;
+  TriangleBvh(TriangleBvh&&) noexcept = default;
+  TriangleBvh& operator=(TriangleBvh&&) noexcept = default;
 
   // Exact closest point on the triangle set; precondition !empty().
   SurfacePoint closest_point(const Eigen::Vector3d& p) const;
@@ -68,18 +78,19 @@ class TriangleBvh {
     // (the left child is the next node).
     std::uint32_t first = 0, count = 0;
   };
-  // One triangle in leaf order, corners copied for cache-friendly leaf tests.
-  struct LeafTriangle {
-    Eigen::Vector3d a, b, c;
-    std::uint32_t id;
-  };
+  void check_indices() const;
   void build();
 
-  std::vector<Eigen::Vector3d> points_;
-  std::vector<std::array<std::uint32_t, 3>> triangles_;
+  // Owned arrays (empty when viewing the caller's); points_ and triangles_ view either.
+  std::vector<Eigen::Vector3d> own_points_;
+  std::vector<std::array<std::uint32_t, 3>> own_triangles_;
+  std::span<const Eigen::Vector3d> points_;
+  std::span<const std::array<std::uint32_t, 3>> triangles_;
   std::vector<std::uint32_t> source_face_;
   std::vector<Node> nodes_;
-  std::vector<LeafTriangle> leaf_triangles_;
+  // Triangle ids in leaf order: 4 bytes a triangle where copied corners took 80 (leaf tests
+  // read the corners through triangles_, with the same arithmetic).
+  std::vector<std::uint32_t> leaf_triangles_;
 };
 
 }  // namespace acsmesh

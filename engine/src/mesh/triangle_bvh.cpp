@@ -97,21 +97,30 @@ SurfacePoint closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Ve
 
 TriangleBvh::TriangleBvh(std::vector<Eigen::Vector3d> points,
                          std::vector<std::array<std::uint32_t, 3>> triangles)
-    : points_(std::move(points)), triangles_(std::move(triangles)) {
-  for (const auto& t : triangles_) {
-    if (t[0] >= points_.size() || t[1] >= points_.size() || t[2] >= points_.size()) {
-      throw std::invalid_argument("TriangleBvh: triangle corner index out of range");
-    }
-  }
+    : own_points_(std::move(points)),
+      own_triangles_(std::move(triangles)),
+      points_(own_points_),
+      triangles_(own_triangles_) {
+  check_indices();
   build();
 }
 
+TriangleBvh TriangleBvh::viewing(std::span<const Eigen::Vector3d> points,
+                                 std::span<const std::array<std::uint32_t, 3>> triangles) {
+  TriangleBvh bvh;
+  bvh.points_ = points;
+  bvh.triangles_ = triangles;
+  bvh.check_indices();
+  bvh.build();
+  return bvh;
+}
+
 TriangleBvh::TriangleBvh(const TriMesh& mesh) {
-  points_.reserve(mesh.n_vertices());
+  own_points_.reserve(mesh.n_vertices());
   for (std::size_t i = 0; i < mesh.n_vertices(); ++i) {
-    points_.push_back(to_eigen(mesh.point(OpenMesh::VertexHandle(static_cast<int>(i)))));
+    own_points_.push_back(to_eigen(mesh.point(OpenMesh::VertexHandle(static_cast<int>(i)))));
   }
-  triangles_.reserve(mesh.n_faces());
+  own_triangles_.reserve(mesh.n_faces());
   source_face_.reserve(mesh.n_faces());
   for (auto f : mesh.all_faces()) {
     if (mesh.status(f).deleted()) continue;
@@ -122,10 +131,20 @@ TriangleBvh::TriangleBvh(const TriMesh& mesh) {
       ++k;
     }
     if (k != 3) continue;  // not a triangle (cannot happen in a TriMesh)
-    triangles_.push_back(t);
+    own_triangles_.push_back(t);
     source_face_.push_back(static_cast<std::uint32_t>(f.idx()));
   }
+  points_ = own_points_;
+  triangles_ = own_triangles_;
   build();
+}
+
+void TriangleBvh::check_indices() const {
+  for (const auto& t : triangles_) {
+    if (t[0] >= points_.size() || t[1] >= points_.size() || t[2] >= points_.size()) {
+      throw std::invalid_argument("TriangleBvh: triangle corner index out of range");
+    }
+  }
 }
 
 void TriangleBvh::build() {
@@ -171,12 +190,9 @@ void TriangleBvh::build() {
     }
     const std::uint32_t count = task.end - task.begin;
     if (count <= kLeafSize) {
-      node.first = static_cast<std::uint32_t>(leaf_triangles_.size());
+      // Leaves come left to right, so a leaf's range of `order` is its leaf order.
+      node.first = task.begin;
       node.count = count;
-      for (std::uint32_t i = task.begin; i < task.end; ++i) {
-        const auto& t = triangles_[order[i]];
-        leaf_triangles_.push_back({points_[t[0]], points_[t[1]], points_[t[2]], order[i]});
-      }
       nodes_.push_back(node);
       continue;
     }
@@ -191,6 +207,7 @@ void TriangleBvh::build() {
     tasks.push_back({mid, task.end, index});
     tasks.push_back({task.begin, mid, kNoParent});
   }
+  leaf_triangles_ = std::move(order);
 }
 
 SurfacePoint TriangleBvh::closest_point(const Eigen::Vector3d& p) const {
@@ -219,11 +236,12 @@ bool TriangleBvh::closest_point_within(const Eigen::Vector3d& p, double max_squa
     const Node& node = nodes_[e.node];
     if (node.count > 0) {
       for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
-        const LeafTriangle& t = leaf_triangles_[i];
-        SurfacePoint s = closest_point_on_triangle(p, t.a, t.b, t.c);
+        const std::uint32_t id = leaf_triangles_[i];
+        const auto& t = triangles_[id];
+        SurfacePoint s = closest_point_on_triangle(p, points_[t[0]], points_[t[1]], points_[t[2]]);
         if (s.squared_distance < best) {
           best = s.squared_distance;
-          s.triangle = t.id;
+          s.triangle = id;
           out = s;
           found = true;
         }
