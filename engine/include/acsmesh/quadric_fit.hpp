@@ -46,11 +46,13 @@ class QuadricFit {
  private:
   Eigen::Vector3d local(const Eigen::Vector3d& p) const;  // scaled (x, y, z) in the frame
   double height(double x, double y) const;
+  // First frame axis, not stored: the fit sets it to exactly e2 × n, and the reference keeps
+  // one fit per input polygon (24 bytes each saved).
+  Eigen::Vector3d e1() const { return e2_.cross(n_); }
 
   FitRejection rejection_ = FitRejection::kTooFewPoints;
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d e1_ = Eigen::Vector3d::UnitX(), e2_ = Eigen::Vector3d::UnitY(),
-                  n_ = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d e2_ = Eigen::Vector3d::UnitY(), n_ = Eigen::Vector3d::UnitZ();
   double scale_ = 1.0;
   std::array<double, 6> c_{};  // 1, x, y, xy, xx, yy
   double max_residual_ = 0.0;

@@ -59,9 +59,7 @@ QuadricFit QuadricFit::fit(std::span<const Eigen::Vector3d> points, const Eigen:
   }
   q.n_ = pca.eigenvectors().col(0);
   if (q.n_.dot(reference_normal) < 0) q.n_ = -q.n_;
-  q.e1_ = pca.eigenvectors().col(2);
-  q.e2_ = q.n_.cross(q.e1_).normalized();
-  q.e1_ = q.e2_.cross(q.n_);
+  q.e2_ = q.n_.cross(pca.eigenvectors().col(2)).normalized();  // e1 = e2 × n
   q.scale_ = radius;
 
   // Least squares in scaled coordinates: unknowns of similar magnitude, so the 6×6 normal
@@ -98,7 +96,7 @@ QuadricFit QuadricFit::fit(std::span<const Eigen::Vector3d> points, const Eigen:
 
 Eigen::Vector3d QuadricFit::local(const Eigen::Vector3d& p) const {
   Eigen::Vector3d d = (p - origin_) / scale_;
-  return {d.dot(e1_), d.dot(e2_), d.dot(n_)};
+  return {d.dot(e1()), d.dot(e2_), d.dot(n_)};
 }
 
 double QuadricFit::height(double x, double y) const {
@@ -113,7 +111,7 @@ double QuadricFit::vertical_distance(const Eigen::Vector3d& p) const {
 Eigen::Vector3d QuadricFit::project(const Eigen::Vector3d& p) const {
   Eigen::Vector3d l = local(p);
   double z = height(l.x(), l.y());
-  return origin_ + scale_ * (l.x() * e1_ + l.y() * e2_ + z * n_);
+  return origin_ + scale_ * (l.x() * e1() + l.y() * e2_ + z * n_);
 }
 
 PrincipalCurvatures QuadricFit::curvatures_at(const Eigen::Vector3d& p) const {
@@ -133,11 +131,12 @@ PrincipalCurvatures QuadricFit::curvatures_at(const Eigen::Vector3d& p) const {
   const Eigen::Matrix2d v = solver.eigenvectors();
   const int major = std::abs(k(0)) >= std::abs(k(1)) ? 0 : 1;
   // Tangent vectors of the Monge patch, mapped to model space.
-  const Eigen::Vector3d rx = e1_ + fx * n_, ry = e2_ + fy * n_;
+  const Eigen::Vector3d e1 = this->e1();
+  const Eigen::Vector3d rx = e1 + fx * n_, ry = e2_ + fy * n_;
   PrincipalCurvatures pc;
   pc.k1 = k(major);
   pc.k2 = k(1 - major);
-  pc.normal = (n_ - fx * e1_ - fy * e2_).normalized();
+  pc.normal = (n_ - fx * e1 - fy * e2_).normalized();
   pc.d1 = (v(0, major) * rx + v(1, major) * ry).normalized();
   pc.d2 = pc.normal.cross(pc.d1).normalized();
   return pc;

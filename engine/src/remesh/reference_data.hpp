@@ -17,10 +17,10 @@ class TriangleBvh;
 
 namespace remesh_ops {
 
+// One per input polygon (1.1 M on bunny_loop2), so kept small: fit.ok() says whether it holds.
 struct Patch {
   QuadricFit fit;
   double tolerance = 0.0;  // model units: max distance of the quadric from the input triangles
-  bool ok = false;
 };
 
 struct Curve {

@@ -45,12 +45,8 @@ remesh_ops::Patch fit_patch(const PreparedMesh& prepared, const ControlSpace& cs
     tol = std::min(tol, max_deviation);
     patch.fit = QuadricFit::fit(nb.points, nb.centre, normal, tol);
     patch.tolerance = tol;
-    if (patch.fit.ok()) {
-      patch.ok = true;
-      return patch;
-    }
+    if (patch.fit.ok()) return patch;
   }
-  patch.ok = false;
   return patch;
 }
 
@@ -102,7 +98,8 @@ ReferenceGeometry::ReferenceGeometry(const PreparedMesh& prepared,
     }
   }
 
-  d.bvh = std::make_unique<TriangleBvh>(d.points, d.triangles);
+  // Views d.points and d.triangles (fixed from here on) rather than a second copy of them.
+  d.bvh = std::make_unique<TriangleBvh>(TriangleBvh::viewing(d.points, d.triangles));
 
   const std::size_t nf = prepared.mesh.n_faces();
   for (std::uint32_t p : d.triangle_patch) {
@@ -123,7 +120,7 @@ ReferenceGeometry::ReferenceGeometry(const PreparedMesh& prepared,
     }
   });
   d.stats.patches = nf;
-  for (const auto& p : d.patches) d.stats.patches_fitted += p.ok ? 1 : 0;
+  for (const auto& p : d.patches) d.stats.patches_fitted += p.fit.ok() ? 1 : 0;
 
   d.build_curves(tm, triangles.edge_flags, triangles.vertex_flags);
   d.stats.curves = d.curves.size();

@@ -115,7 +115,7 @@ SurfaceProjection ReferenceGeometry::project_to_surface(const Eigen::Vector3d& p
   SurfaceProjection c = closest_on_input(p, hint);
   if (c.triangle == kNoTriangle) return c;
   const remesh_ops::Patch& patch = d.patches[d.triangle_patch[c.triangle]];
-  if (!patch.ok) return c;
+  if (!patch.fit.ok()) return c;
   const Eigen::Vector3d q = patch.fit.project(c.point);
   if (!q.allFinite() || (q - c.point).norm() > patch.tolerance) return c;
   const Eigen::Vector3d n = patch.fit.curvatures_at(q).normal;
