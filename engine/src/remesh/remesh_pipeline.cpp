@@ -173,16 +173,19 @@ RemeshOutcome remesh_with_control_space(const PreparedMesh& prepared,
 
   t0 = Clock::now();
   reporter.report(PipelineStage::kReference, 0.0);
-  ReferenceGeometry reference(prepared, start, control_space);
+  std::optional<ReferenceGeometry> reference(std::in_place, prepared, start, control_space);
   out.quality.stage_seconds.emplace_back(to_string(PipelineStage::kReference), seconds_since(t0));
 
   t0 = Clock::now();
   RemeshParameters rp = p.remesh;
   if (p.hausdorff > 0.0) rp.hausdorff_tolerance = kToleranceShare * p.hausdorff * prepared.diagonal;
-  out.result = remesh(start, reference, control_space, rp, [&](double fraction) {
+  out.result = remesh(start, *reference, control_space, rp, [&](double fraction) {
     return !progress || progress(PipelineStage::kRemesh, fraction);
   });
   out.quality.stage_seconds.emplace_back(to_string(PipelineStage::kRemesh), seconds_since(t0));
+  // Nothing after the remesh reads the reference: free it before the quality report builds
+  // its own BVH of the input, so that the two never coexist.
+  reference.reset();
 
   if (p.measure_quality) {
     t0 = Clock::now();
