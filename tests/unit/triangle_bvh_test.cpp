@@ -187,6 +187,28 @@ TEST(TriangleBvh, RejectsIndicesOutOfRange) {
   EXPECT_NO_THROW(TriangleBvh(p, {{0, 1, 2}}));
 }
 
+TEST(TriangleBvh, ViewingAndMovedGiveTheSameBitsAsCopying) {
+  const TriangleSet s = from_soup(testing::load_off_for_test(testing::data_path("fandisk.off")));
+  const TriangleBvh copying(s.points, s.triangles);
+  const TriangleBvh viewing = TriangleBvh::viewing(s.points, s.triangles);
+  TriangleBvh moved_from(s.points, s.triangles);
+  const TriangleBvh moved = std::move(moved_from);  // its views must follow the arrays
+  EXPECT_EQ(viewing.node_count(), copying.node_count());
+  for (const auto& p : random_queries(s, 300, 13)) {
+    const SurfacePoint a = copying.closest_point(p);
+    for (const TriangleBvh* other : {&viewing, &moved}) {
+      const SurfacePoint b = other->closest_point(p);
+      EXPECT_EQ(a.triangle, b.triangle);
+      EXPECT_EQ(a.squared_distance, b.squared_distance);
+      EXPECT_EQ(a.point, b.point);
+      EXPECT_EQ(a.barycentric, b.barycentric);
+    }
+  }
+  std::vector<Eigen::Vector3d> p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  const std::vector<std::array<std::uint32_t, 3>> bad = {{0, 1, 3}};
+  EXPECT_THROW(TriangleBvh::viewing(p, bad), std::invalid_argument);
+}
+
 TEST(TriangleBvh, EmptySet) {
   const TriangleBvh bvh;
   EXPECT_TRUE(bvh.empty());
