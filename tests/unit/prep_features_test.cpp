@@ -85,8 +85,8 @@ TEST(PrepFeatures, FandiskHasFeatureChainsAndCorners) {
   const std::size_t sharp = count_edges(p, kEdgeSharp);
   EXPECT_GT(sharp, 300u);
   EXPECT_GT(count_corners(p), 10u);
-  EXPECT_EQ(sharp,
-            p.report.sharp_candidates - p.report.sharp_isolated_dropped + p.report.sharp_completed);
+  EXPECT_EQ(sharp, p.report.sharp_candidates - p.report.sharp_parallel_dropped -
+                       p.report.sharp_isolated_dropped + p.report.sharp_completed);
   // After filtering no sharp edge is isolated, and every corner is a feature vertex.
   std::vector<int> feature(p.mesh.n_vertices(), 0);
   for (auto e : p.mesh.edges()) {
@@ -178,6 +178,71 @@ TEST(PrepFeatures, FoldedFlapMakesNoSharpEdges) {
   const PreparedMesh p = prepare_mesh(std::move(s));
   EXPECT_EQ(count_edges(p, kEdgeSharp), 0u);
   EXPECT_EQ(p.report.sharp_candidates, 0u);
+}
+
+// A crease along x between sheet A (z = 0, y < 0) and sheet B, which folds up by 140°. With
+// lens_width > 0 the crease's middle point is split into M1 (on A) and M2, lens_width away
+// towards B, and the lens faces (P, M1, M2), (M1, R, M2) bevel the crease: 75° from A, 65° to B.
+PolygonSoup crease_strip(double lens_width) {
+  const double rad = std::numbers::pi / 180.0;
+  const Eigen::Vector3d lens(0, std::cos(75 * rad), std::sin(75 * rad));
+  const Eigen::Vector3d b_dir(0, std::cos(140 * rad), std::sin(140 * rad));
+  PolygonSoup s;
+  s.points = {{-1, 0, 0}, {0, 0, 0}, {1, 0, 0}, {-1, -1, 0}, {0, -1, 0}, {1, -1, 0}};  // P M1 R
+  const Eigen::Vector3d m2 = lens_width * lens;
+  s.points.emplace_back(m2.x(), m2.y(), m2.z());  // 6: M2 (M1 again when lens_width = 0)
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(-1, 0, 0), m2, Eigen::Vector3d(1, 0, 0)}) {
+    const Eigen::Vector3d q = p + b_dir;
+    s.points.emplace_back(q.x(), q.y(), q.z());  // 7 8 9: sheet B's far row
+  }
+  const std::uint32_t faces[][3] = {{3, 4, 1}, {3, 1, 0}, {4, 5, 2}, {4, 2, 1},  // sheet A
+                                    {0, 6, 8}, {0, 8, 7}, {6, 2, 9}, {6, 9, 8},  // sheet B
+                                    {0, 1, 6}, {1, 2, 6}};                       // lens
+  for (const auto& f : faces) s.add_face(std::span<const std::uint32_t>(f, 3));
+  return s;
+}
+
+// The lens's two candidate chains meet at 0.57° at P and R: only the stronger (A-side) stays.
+TEST(PrepFeatures, CloseParallelCandidateOfABevelIsDropped) {
+  const PreparedMesh p = prepare_mesh(crease_strip(0.01));
+  EXPECT_EQ(p.report.sharp_candidates, 4u);
+  EXPECT_EQ(p.report.sharp_parallel_dropped, 2u);
+  ASSERT_EQ(count_edges(p, kEdgeSharp), 2u);
+  for (auto e : p.mesh.edges()) {
+    if (!(p.edge_flags[e.idx()] & kEdgeSharp)) continue;
+    const auto h = p.mesh.halfedge_handle(e, 0);
+    const auto a = p.mesh.point(p.mesh.from_vertex_handle(h)),
+               b = p.mesh.point(p.mesh.to_vertex_handle(h));
+    EXPECT_EQ(a[1], 0.0);  // on y = 0, z = 0: the A side P-M1-R
+    EXPECT_EQ(b[1], 0.0);
+    EXPECT_EQ(a[2], 0.0);
+    EXPECT_EQ(b[2], 0.0);
+  }
+}
+
+// Without the lens the same 140° crease is a plain sharp chain P-M-R and is kept.
+TEST(PrepFeatures, RealCreaseIsKept) {
+  PolygonSoup s = crease_strip(0.0);  // M2 = M1: welded, the lens faces vanish
+  const PreparedMesh p = prepare_mesh(std::move(s));
+  EXPECT_EQ(p.report.sharp_parallel_dropped, 0u);
+  EXPECT_EQ(count_edges(p, kEdgeSharp), 2u);
+}
+
+// A thin face standing askew in a flat patch (its apex 0.02 above the long edge): 63° against
+// each of its three neighbours, which agree with each other. Its three edges are noise, not a
+// closed loop of sharp edges with three corners.
+TEST(PrepFeatures, TiltedFaceInFlatSkinMakesNoSharpEdges) {
+  PolygonSoup s;
+  s.points = {{-1, 0, 0}, {1, 0, 0}, {0, 0.01, 0.02}, {0, -1, 0}, {0, 1, 0}};  // a b c d e
+  const std::uint32_t tilted[3] = {0, 1, 2}, below[3] = {1, 0, 3}, right[3] = {2, 1, 4},
+                      left[3] = {0, 2, 4};
+  for (const auto* f : {tilted, below, right, left}) {
+    s.add_face(std::span<const std::uint32_t>(f, 3));
+  }
+  const PreparedMesh p = prepare_mesh(std::move(s));
+  EXPECT_EQ(p.report.sharp_candidates, 0u);
+  EXPECT_EQ(count_edges(p, kEdgeSharp), 0u);
+  EXPECT_EQ(count_corners(p), 4u);  // only the boundary square's four 90° turns
 }
 
 }  // namespace

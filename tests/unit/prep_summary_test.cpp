@@ -36,6 +36,7 @@ const char* const kPrepKeys[] = {"repeated_corners_dropped",
                                  "non_manifold_vertices_split",
                                  "orientation_cuts",
                                  "sharp_candidates",
+                                 "sharp_parallel_dropped",
                                  "sharp_isolated_dropped",
                                  "sharp_completed",
                                  "seconds"};

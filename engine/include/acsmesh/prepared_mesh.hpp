@@ -37,6 +37,7 @@ struct PrepReport {
   std::size_t non_manifold_vertices_split = 0;  // extra vertex copies made to hold the input
   std::size_t orientation_cuts = 0;             // edges cut where no consistent orientation exists
   std::size_t sharp_candidates = 0;             // dihedral test hits before chain filtering
+  std::size_t sharp_parallel_dropped = 0;  // beside a feature edge of the same face at < 10°
   std::size_t sharp_isolated_dropped = 0;
   std::size_t sharp_completed = 0;  // edges added to close chains
   double seconds = 0.0;

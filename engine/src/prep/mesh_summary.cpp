@@ -114,6 +114,7 @@ std::string to_json(const MeshSummary& s, int indent) {
       {"non_manifold_vertices_split", p.non_manifold_vertices_split},
       {"orientation_cuts", p.orientation_cuts},
       {"sharp_candidates", p.sharp_candidates},
+      {"sharp_parallel_dropped", p.sharp_parallel_dropped},
       {"sharp_isolated_dropped", p.sharp_isolated_dropped},
       {"sharp_completed", p.sharp_completed},
       {"seconds", p.seconds},
@@ -156,8 +157,9 @@ std::string to_text(const MeshSummary& s) {
     << " faces flipped\n"
     << "non-manifold        " << p.non_manifold_vertices_split << " vertex copies, "
     << p.orientation_cuts << " orientation cuts\n"
-    << "sharp filtering     " << p.sharp_candidates << " candidates, " << p.sharp_isolated_dropped
-    << " isolated dropped, " << p.sharp_completed << " completed\n"
+    << "sharp filtering     " << p.sharp_candidates << " candidates, " << p.sharp_parallel_dropped
+    << " close parallels and " << p.sharp_isolated_dropped << " isolated dropped, "
+    << p.sharp_completed << " completed\n"
     << "prep time           " << p.seconds << " s\n";
   return o.str();
 }
