@@ -8,8 +8,8 @@ source "$(dirname "$0")/harness.bash" "$@"
 shared=$(cd "$data/../../.." && pwd)/shared/data/meshes
 
 # aims NAME REPORT CLOSED(1|0) ISOTROPIC(1|0) [KNOWN_GAP...]: the issue's aims on one report.
-# A known gap (hausdorff, inverted) is printed, not failed: each is listed in docs/remeshing.md
-# under "Known gaps" and stays open in the issue until it is fixed.
+# A known gap (hausdorff, inverted, alpha) is printed, not failed: each is listed in
+# docs/remeshing.md under "Known gaps" and stays open in the issue until it is fixed.
 aims() {
   local report=$2 closed=$3 iso=$4
   shift 4
@@ -30,7 +30,8 @@ if not closed and j["boundary_edges"] == 0: bad.append("boundary lost")
 f = j["features"]
 if f["corners_kept"] != f["corners_input"]: bad.append(f"corners {f['corners_kept']}/{f['corners_input']}")
 if iso and j["angles"]["share_below_30"] > 0.02: bad.append(f"angles<30 {j['angles']['share_below_30']}")
-if iso and j["alpha"]["min"] < 0.2: bad.append(f"alpha min {j['alpha']['min']}")
+if iso and j["alpha"]["min"] < 0.2:
+    (gaps if "alpha" in known else bad).append(f"alpha min {j['alpha']['min']:.4g}")
 if gaps: print("known gap: " + "; ".join(gaps), file=sys.stderr)
 print("; ".join(bad) if bad else "ok")
 sys.exit(1 if bad else 0)
@@ -52,8 +53,10 @@ remesh_and_check fandisk_iso "$data/fandisk.off" 1 1 "" --max-anisotropy 1
 remesh_and_check t1 "$tmp/t1.obj" 1 0 ""
 remesh_and_check t1_iso "$tmp/t1.obj" 1 1 "" --max-anisotropy 1
 remesh_and_check camelhead "$data/camelhead.off" 0 0 ""
+remesh_and_check camelhead_iso "$data/camelhead.off" 0 1 "alpha" --max-anisotropy 1
 if [ -f "$shared/bunny.off" ]; then
   remesh_and_check bunny "$shared/bunny.off" 1 0 ""
+  remesh_and_check bunny_iso "$shared/bunny.off" 1 1 "" --max-anisotropy 1
 else
   echo "SKIP: bunny.off needs ../shared/data/meshes beside the project"
 fi
