@@ -181,25 +181,6 @@ bool try_split(RemeshState& s, FH f) {
   return true;
 }
 
-// Places v at (or towards) `target` on its curve or the surface; false when it cannot move.
-bool place(const RemeshState& s, VH v, const Eigen::Vector3d& target, Eigen::Vector3d& q,
-           VertexData& dq) {
-  const VertexData& d = s.vd(v);
-  if (d.curve != kNoCurve) {
-    const CurveProjection c = s.ref.project_to_curve(d.curve, target, d.segment);
-    q = c.point;
-    dq = s.make_vertex_data(q, d.normal, c.triangle != kNoTriangle ? c.triangle : d.triangle,
-                            d.curve, c.segment);
-  } else {
-    const Eigen::Vector3d p = s.pos(v);
-    const Eigen::Vector3d t = target - d.normal * d.normal.dot(target - p);
-    const SurfaceProjection sp = s.ref.project_to_surface(t, d.triangle);
-    q = sp.point;
-    dq = s.make_vertex_data(q, sp.normal, sp.triangle, kNoCurve, kNoSegment);
-  }
-  return q.allFinite() && (q - s.pos(v)).squaredNorm() > 0;
-}
-
 // The worst α of v's faces with v at q, or −1 when a guard fails.
 double move_result(const RemeshState& s, VH v, const Eigen::Vector3d& q, const VertexData& dq) {
   const TriMesh& m = s.mesh;
@@ -262,7 +243,7 @@ bool try_move(RemeshState& s, FH f) {
       for (double step : kSteps) {
         Eigen::Vector3d q;
         VertexData dq;
-        if (!place(s, v, p + step * (target - p), q, dq)) continue;
+        if (!place_moved_vertex(s, v, p + step * (target - p), q, dq)) continue;
         const double a = move_result(s, v, q, dq);
         if (a >= best) {
           best = a;

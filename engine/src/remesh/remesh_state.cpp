@@ -155,4 +155,22 @@ VertexData RemeshState::make_vertex_data(const Eigen::Vector3d& q, const Eigen::
   return d;
 }
 
+bool place_moved_vertex(const RemeshState& s, OpenMesh::VertexHandle v,
+                        const Eigen::Vector3d& target, Eigen::Vector3d& q, VertexData& dq) {
+  const VertexData& d = s.vd(v);
+  const Eigen::Vector3d p = s.pos(v);
+  if (d.curve != kNoCurve) {
+    const CurveProjection c = s.ref.project_to_curve(d.curve, target, d.segment);
+    q = c.point;
+    dq = s.make_vertex_data(q, d.normal, c.triangle != kNoTriangle ? c.triangle : d.triangle,
+                            d.curve, c.segment);
+  } else {
+    const Eigen::Vector3d t = target - d.normal * d.normal.dot(target - p);
+    const SurfaceProjection sp = s.ref.project_to_surface(t, d.triangle);
+    q = sp.point;
+    dq = s.make_vertex_data(q, sp.normal, sp.triangle, kNoCurve, kNoSegment);
+  }
+  return q.allFinite() && (q - p).squaredNorm() > 0;
+}
+
 }  // namespace acsmesh::remesh_ops

@@ -122,6 +122,12 @@ std::size_t smooth_vertices(RemeshState& s);
 // worst first, when the worst α around them rises (low_quality_cleanup.cpp).
 std::size_t clean_low_quality(RemeshState& s);
 
+// Where v lands when moved towards `target`: projected onto its curve, or within its tangent
+// plane and then onto the surface, with the vertex data there; false when the result is not
+// finite or v would not move. Shared by smoothing and the cleanup's vertex moves.
+bool place_moved_vertex(const RemeshState& s, OpenMesh::VertexHandle v,
+                        const Eigen::Vector3d& target, Eigen::Vector3d& q, VertexData& dq);
+
 // Split steps shared by split_long_edges and the cleanup (edge_split.cpp).
 // Places the new vertex of edge e: on the edge's curve for a feature edge, else on the surface.
 bool place_split_vertex(const RemeshState& s, OpenMesh::EdgeHandle e, Eigen::Vector3d& q,

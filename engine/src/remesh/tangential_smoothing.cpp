@@ -27,7 +27,7 @@ namespace {
 
 constexpr double kQualityFloor = 0.4;  // moves may trade quality above this for better lengths
 constexpr double kRelaxation = 0.5;
-constexpr double kSettled = 0.03;  // metric units; 0.01 moved 2.3x more for the same lengths
+constexpr double kSettled = 0.03;    // metric units; 0.01 moved 2.3x more for the same lengths
 constexpr std::size_t kGrain = 256;  // vertices per parallel task
 
 // α of the faces known so far in this sweep (NaN: not yet computed). A kept move stores the
@@ -126,24 +126,12 @@ bool smooth_vertex(RemeshState& s, OpenMesh::VertexHandle v, FaceAlphaCache& cac
   if (!(weight > 0)) return false;
   // Half a step towards the weighted centroid: the fixed point balances Σ ℓᵢ (qᵢ − p) and the
   // half step does not overshoot it (a full step would swing between the neighbours).
-  Eigen::Vector3d target = p + kRelaxation * (sum / weight - p);
+  const Eigen::Vector3d target = p + kRelaxation * (sum / weight - p);
   // Settled vertices (a move below kSettled metric units) are not projected again.
   if ((d.tinv * (target - p)).norm() < kSettled) return false;
   Eigen::Vector3d q;
   VertexData dq;
-  if (d.curve != kNoCurve) {
-    const CurveProjection c = s.ref.project_to_curve(d.curve, target, d.segment);
-    q = c.point;
-    dq = s.make_vertex_data(q, d.normal, c.triangle != kNoTriangle ? c.triangle : d.triangle,
-                            d.curve, c.segment);
-  } else {
-    target -= d.normal * d.normal.dot(target - p);  // stay in the tangent plane
-    const SurfaceProjection sp = s.ref.project_to_surface(target, d.triangle);
-    q = sp.point;
-    dq = s.make_vertex_data(q, sp.normal, sp.triangle, kNoCurve, kNoSegment);
-  }
-  if (!q.allFinite() || (q - p).squaredNorm() == 0) return false;
-  return try_move(s, v, q, dq, cache, pending);
+  return place_moved_vertex(s, v, target, q, dq) && try_move(s, v, q, dq, cache, pending);
 }
 
 }  // namespace
