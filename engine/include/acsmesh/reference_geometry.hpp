@@ -54,6 +54,7 @@ struct CurveProjection {
   Eigen::Vector3d tangent = Eigen::Vector3d::UnitX();
   std::uint32_t segment = 0;  // index into the curve's chain (vertex segment .. segment+1)
   std::uint32_t triangle = kNoTriangle;  // an input triangle incident to that segment
+  std::uint32_t other_triangle = kNoTriangle;  // the one on its other side (none on a boundary)
   bool on_fit = false;                   // true: on the fitted curve; false: on the polyline
 };
 

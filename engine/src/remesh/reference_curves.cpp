@@ -29,12 +29,14 @@ void ReferenceGeometry::Data::build_curves(const TriMesh& mesh,
   auto is_stop = [&](OpenMesh::VertexHandle v) {
     return (vertex_flags[v.idx()] & kVertexCorner) != 0 || degree[v.idx()] != 2;
   };
-  auto segment_triangle = [&](OpenMesh::EdgeHandle e) {
-    for (int i = 0; i < 2; ++i) {
-      const auto f = mesh.face_handle(mesh.halfedge_handle(e, i));
-      if (f.is_valid()) return static_cast<std::uint32_t>(f.idx());
-    }
-    return kNoTriangle;
+  // The face whose winding runs along the chain first, then the one across it.
+  auto segment_triangles = [&](OpenMesh::HalfedgeHandle along) {
+    std::array<std::uint32_t, 2> sides{kNoTriangle, kNoTriangle};
+    const auto f0 = mesh.face_handle(along);
+    const auto f1 = mesh.face_handle(mesh.opposite_halfedge_handle(along));
+    if (f0.is_valid()) sides[0] = static_cast<std::uint32_t>(f0.idx());
+    if (f1.is_valid()) sides[1] = static_cast<std::uint32_t>(f1.idx());
+    return sides;
   };
   // Walks from halfedge h (whose edge is unassigned) until a stop vertex or back to start.
   auto walk = [&](OpenMesh::HalfedgeHandle h) {
@@ -45,7 +47,7 @@ void ReferenceGeometry::Data::build_curves(const TriMesh& mesh,
     while (true) {
       const auto e = mesh.edge_handle(h);
       edge_curve[e.idx()] = id;
-      c.segment_triangle.push_back(segment_triangle(e));
+      c.segment_triangles.push_back(segment_triangles(h));
       const auto v = mesh.to_vertex_handle(h);
       c.vertices.push_back(static_cast<std::uint32_t>(v.idx()));
       if (v == start) {
@@ -135,7 +137,8 @@ CurveProjection ReferenceGeometry::project_to_curve(std::uint32_t curve, const E
 
   CurveProjection r;
   r.segment = best;
-  r.triangle = c.segment_triangle[best];
+  r.triangle = c.segment_triangles[best][0];
+  r.other_triangle = c.segment_triangles[best][1];
   const Eigen::Vector3d& a = d.points[c.vertices[best]];
   const Eigen::Vector3d& b = d.points[c.vertices[best + 1]];
   r.point = a + best_u * (b - a);

@@ -25,7 +25,9 @@ struct Patch {
 
 struct Curve {
   std::vector<std::uint32_t> vertices;          // input vertex indices along the chain
-  std::vector<std::uint32_t> segment_triangle;  // an input triangle beside each segment
+  // The input triangles on the two sides of each segment: first the one whose winding runs
+  // along the chain, then the one across (kNoTriangle where a boundary has no face).
+  std::vector<std::array<std::uint32_t, 2>> segment_triangles;
   bool closed = false;
 };
 

@@ -77,7 +77,17 @@ void initialise(remesh_ops::RemeshState& s, const TriangulatedMesh& start) {
     d.normal = n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::UnitZ();
     d.corner = (start.vertex_flags[v.idx()] & kVertexCorner) != 0;
     d.curve = d.corner ? kNoCurve : s.ref.curve_of_input_vertex(v);
-    if (d.curve != kNoCurve) d.segment = s.ref.project_to_curve(d.curve, p).segment;
+    if (d.curve != kNoCurve) {
+      const CurveProjection c = s.ref.project_to_curve(d.curve, p);
+      d.segment = c.segment;
+      // On a crease, the bisector of the two sides' normals: the area-weighted mean leans to
+      // the side with the larger triangles, and on a crease sharper than 90° the other side's
+      // triangles would then face away from it.
+      if (c.triangle != kNoTriangle && c.other_triangle != kNoTriangle) {
+        const Eigen::Vector3d b = s.triangle_normals[c.triangle] + s.triangle_normals[c.other_triangle];
+        if (b.norm() > 1e-6) d.normal = b.normalized();
+      }
+    }
     // A feature vertex the curves do not know (should not happen) is held fixed.
     bool on_feature = false;
     for (auto e : m.ve_range(v)) on_feature |= s.ed(e).flags != 0;

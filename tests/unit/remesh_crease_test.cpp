@@ -1,0 +1,77 @@
+// Remeshing across a crease sharper than 90° whose vertices' reference normals lean to one
+// side. Triangles on the other side of the crease face away from those normals; the input
+// triangles beside the crease must vouch for them, or that side is never remeshed there.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include "remesh_test_support.hpp"
+
+namespace acsmesh {
+namespace {
+
+// A lens: two spherical caps meeting at a circular rim at 20° each (the normals turn 140°
+// there, a closed crease without corners). The bottom cap's last ring of faces is a strip
+// 0.2° wide along the rim, so the rim vertices' area-weighted normals are almost the top's.
+PolygonSoup lens_with_a_narrow_strip() {
+  const double rim = 0.5, half_angle = 20.0 * M_PI / 180.0;
+  const double radius = rim / std::sin(half_angle);
+  const int segments = 32;
+  const std::vector<double> top_rings = {5, 10, 15, 20};
+  const std::vector<double> bottom_rings = {5, 10, 15, 19.8, 20};
+  PolygonSoup soup;
+  auto cap_point = [&](double degrees, int k, double side) {
+    const double polar = degrees * M_PI / 180.0, around = 2.0 * M_PI * k / segments;
+    const double r = radius * std::sin(polar);
+    const double z = side * (radius * std::cos(polar) - radius * std::cos(half_angle));
+    return Eigen::Vector3d(r * std::cos(around), r * std::sin(around), z);
+  };
+  // Rings of one cap from its pole outwards; returns the index of each ring's first point.
+  auto add_cap = [&](const std::vector<double>& rings, double side, std::uint32_t rim_start) {
+    const auto pole = static_cast<std::uint32_t>(soup.points.size());
+    soup.points.push_back(cap_point(0, 0, side));
+    std::vector<std::uint32_t> start;
+    for (std::size_t i = 0; i < rings.size(); ++i) {
+      if (i + 1 == rings.size() && rim_start != kNoTriangle) {
+        start.push_back(rim_start);  // the rim is shared with the other cap
+        break;
+      }
+      start.push_back(static_cast<std::uint32_t>(soup.points.size()));
+      for (int k = 0; k < segments; ++k) soup.points.push_back(cap_point(rings[i], k, side));
+    }
+    auto at = [&](std::size_t ring, int k) { return start[ring] + static_cast<std::uint32_t>(k % segments); };
+    for (int k = 0; k < segments; ++k) {
+      // Counter-clockwise seen from outside: the top cap from +z, the bottom one from −z.
+      std::uint32_t f[3] = {pole, at(0, k), at(0, k + 1)};
+      if (side < 0) std::swap(f[1], f[2]);
+      soup.add_face(f);
+    }
+    for (std::size_t i = 0; i + 1 < start.size(); ++i) {
+      for (int k = 0; k < segments; ++k) {
+        std::uint32_t f[4] = {at(i, k), at(i + 1, k), at(i + 1, k + 1), at(i, k + 1)};
+        if (side < 0) std::swap(f[1], f[3]);
+        soup.add_face(f);
+      }
+    }
+    return start.back();
+  };
+  const std::uint32_t rim_start = add_cap(top_rings, 1.0, kNoTriangle);
+  add_cap(bottom_rings, -1.0, rim_start);
+  return soup;
+}
+
+TEST(RemeshCrease, BothSidesOfASharpRimAreRemeshed) {
+  auto p = testing::uniform_pipeline(lens_with_a_narrow_strip(), 0.04);
+  const RemeshResult out = testing::run_remesh(p);
+  const TriMesh& m = out.mesh;
+  EXPECT_EQ(testing::boundary_loops(m), 0);
+  EXPECT_EQ(testing::euler_characteristic(m), 2);
+  EXPECT_GE(testing::share_in_range(m, *p.cs), 0.9);
+  EXPECT_GE(testing::min_alpha(m, *p.cs, *p.reference), 0.2);
+}
+
+}  // namespace
+}  // namespace acsmesh
