@@ -267,10 +267,10 @@ OctreeControlSpace deserialize_control_space(std::span<const std::uint8_t> bytes
   for (std::size_t i = 0; i < node_count; ++i) {
     const std::size_t node_at = r.offset();
     const auto k = r.get<std::uint64_t>("node key");
-    const auto it = d->index.find(k);
-    if (it == d->index.end()) r.fail(K::kIndexOutOfRange, node_at, "node key is no tree node");
-    if (seen[it->second]) r.fail(K::kMalformed, node_at, "node key appears twice");
-    seen[it->second] = 1;
+    const std::int32_t n = d->index.find(k);
+    if (n < 0) r.fail(K::kIndexOutOfRange, node_at, "node key is no tree node");
+    if (seen[n]) r.fail(K::kMalformed, node_at, "node key appears twice");
+    seen[n] = 1;
     double v[6];
     for (double& x : v) x = r.get_finite("node tensor");
     Eigen::Matrix3d t;
@@ -282,7 +282,7 @@ OctreeControlSpace deserialize_control_space(std::span<const std::uint8_t> bytes
   }
   // Renumber: saved node i becomes index i.
   std::vector<std::int32_t> remap(node_count);
-  for (std::size_t i = 0; i < node_count; ++i) remap[d->index.at(keys[i])] = static_cast<std::int32_t>(i);
+  for (std::size_t i = 0; i < node_count; ++i) remap[d->index.find(keys[i])] = static_cast<std::int32_t>(i);
   for (acs::Cell& c : d->cells) {
     for (std::int32_t& n : c.corner) n = remap[n];
   }

@@ -10,10 +10,10 @@
 #include <array>
 #include <cstdint>
 #include <functional>
-#include <unordered_map>
 #include <vector>
 
 #include "acsmesh/control_space.hpp"
+#include "node_key_index.hpp"
 
 namespace acsmesh::acs {
 
@@ -73,7 +73,7 @@ struct OctreeData {
   std::vector<Eigen::Matrix3d> t;  // node length forms
   std::vector<std::uint64_t> key;  // node lattice keys
   std::vector<double> hmin, hmax;  // cached extreme sizes of each node (gradation filter)
-  std::unordered_map<std::uint64_t, std::int32_t> index;  // key -> node
+  NodeKeyIndex index;              // key -> node
   SmoothScratch scratch;  // gradation smoothing's per-node state (clean between runs)
 
   // Sets up the root grid over box (already inflated) filled with isotropic params.h_max; the

@@ -133,8 +133,7 @@ Eigen::Vector3d OctreeData::position(std::uint64_t k) const {
 }
 
 std::int32_t OctreeData::node_at(std::uint32_t x, std::uint32_t y, std::uint32_t z) const {
-  const auto it = index.find(pack_key(x, y, z));
-  return it == index.end() ? -1 : it->second;
+  return index.find(pack_key(x, y, z));
 }
 
 std::int32_t OctreeData::add_node(std::uint64_t k, const Eigen::Matrix3d& value) {
@@ -143,7 +142,7 @@ std::int32_t OctreeData::add_node(std::uint64_t k, const Eigen::Matrix3d& value)
   key.push_back(k);
   hmin.push_back(0.0);
   hmax.push_back(0.0);
-  index.emplace(k, n);
+  index.insert(k, n);
   set_node(n, value);
   return n;
 }
@@ -496,8 +495,7 @@ std::size_t OctreeData::bytes() const {
   b += (hmin.capacity() + hmax.capacity()) * sizeof(double);
   b += scratch.nbs.capacity() * sizeof(scratch.nbs[0]) + scratch.count.capacity() +
        scratch.flags.capacity() + scratch.used.capacity() * sizeof(std::int32_t);
-  // unordered_map: one bucket pointer each plus a heap node (next pointer + pair + hash).
-  b += index.bucket_count() * sizeof(void*) + index.size() * (sizeof(void*) + 24);
+  b += index.bytes();
   return b;
 }
 
