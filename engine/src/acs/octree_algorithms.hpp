@@ -1,6 +1,8 @@
 #pragma once
 // Internal algorithms on OctreeData, one file each: INT insertion, AVE build, gradation.
 
+#include <Eigen/Core>
+
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -31,10 +33,24 @@ struct InsertResult {
   std::size_t splits = 0;
 };
 
+// What INT insertion derives from a source alone: pure per source, so a batch prepares many
+// in parallel ahead of the (order-dependent, sequential) insertion.
+struct PreparedSource {
+  Metric metric;         // clamped to [h_min, h_max]
+  Eigen::Matrix3d tinv;  // metric.inverse_length_form()
+  Eigen::Vector3d g;     // lattice coordinates of the position
+};
+PreparedSource prepare_source_int(const OctreeData& d, const MetricSource& s);
+
 // INT insertion of one (validated) source: refine while it would change the field noticeably,
 // then intersect it into the final leaf's real nodes. Changed and created nodes are appended
 // to touched (possibly with repeats).
-InsertResult insert_source_int(OctreeData& d, const MetricSource& s,
+InsertResult insert_source_int(OctreeData& d, const PreparedSource& s,
+                               std::vector<std::int32_t>& touched);
+
+// INT insertion of (validated) sources in their order; returns the cells split. Sources are
+// prepared in parallel chunks, inserted one by one: the same result for any thread count.
+std::size_t insert_sources_int(OctreeData& d, std::span<const MetricSource> sources,
                                std::vector<std::int32_t>& touched);
 
 // AVE build from (validated) sources on a reset structure, without the final smoothing.

@@ -49,9 +49,7 @@ ControlSpaceUpdateReport OctreeControlSpace::build(std::span<const MetricSource>
   } else {
     d_->reset();
     std::vector<std::int32_t> touched;
-    for (const MetricSource& s : sources) {
-      r.leaves_split += acs::insert_source_int(*d_, s, touched).splits;
-    }
+    r.leaves_split = acs::insert_sources_int(*d_, sources, touched);
   }
   const acs::SmoothResult sm = acs::smooth_gradation(*d_, {}, true);
   r.nodes_touched = sm.touched;
@@ -69,9 +67,7 @@ ControlSpaceUpdateReport OctreeControlSpace::update(std::span<const MetricSource
   ControlSpaceUpdateReport r;
   r.sources = sources.size();
   std::vector<std::int32_t> touched;
-  for (const MetricSource& s : sources) {
-    r.leaves_split += acs::insert_source_int(*d_, s, touched).splits;
-  }
+  r.leaves_split = acs::insert_sources_int(*d_, sources, touched);
   std::sort(touched.begin(), touched.end());
   touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
   r.nodes_changed = touched.size();

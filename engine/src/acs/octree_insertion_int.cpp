@@ -36,49 +36,80 @@ int real_nodes(const OctreeData& d, std::int32_t leaf, std::array<std::int32_t, 
   return count;
 }
 
+// Intersections of the source with a leaf's real nodes that changes_any_node computed (in
+// real_nodes order), so that the final intersection into that leaf does not repeat them.
+struct NodeIntersections {
+  std::array<Metric, 27> value;
+  std::array<bool, 27> known{};
+};
+
 // True when intersecting the source into some real node of the leaf would change that node by
 // δ_T > split_delta. Deciding on the nodes, not on the value interpolated at the source, keeps
 // a fine source from being written into the far corners of a large leaf whose interpolated
 // value happens to be close to it already (that over-refined whole leaves and made INT depend
 // on the order of nearly equal sources).
 bool changes_any_node(const OctreeData& d, std::int32_t leaf, const Metric& ms,
-                      const Eigen::Matrix3d& tinv) {
+                      const Eigen::Matrix3d& tinv, NodeIntersections& cut) {
   std::array<std::int32_t, 27> nodes;
   const int count = real_nodes(d, leaf, nodes);
+  cut.known.fill(false);
   for (int i = 0; i < count; ++i) {
     const Eigen::Matrix3d& tn = d.t[nodes[i]];
     // ‖T_s⁻¹ T_n‖_F ≤ 1 bounds the spectral norm: the node's unit ball lies inside the
     // source's, so the intersection leaves the node as it is.
     if ((tinv * tn).squaredNorm() <= 1.0) continue;
     const Metric m = Metric::from_length_form(tn);
-    if (nonconformity_length_form(m, intersect(m, ms)) > d.params.split_delta) return true;
+    cut.value[i] = intersect(m, ms);
+    cut.known[i] = true;
+    if (nonconformity_length_form(m, cut.value[i]) > d.params.split_delta) return true;
   }
   return false;
 }
 
+// ‖T_s⁻¹ T_n‖_F² below which metric_contains(s, n) holds for certain (its margin is
+// σmax ≤ 1 − 1e-6; 2 % more absorbs the different rounding of its T_s⁻¹), so intersect()
+// would return the node unchanged.
+constexpr double kSurelyInside = 0.98 * (1.0 - 1e-6) * (1.0 - 1e-6);
+
 }  // namespace
 
-InsertResult insert_source_int(OctreeData& d, const MetricSource& s,
+PreparedSource prepare_source_int(const OctreeData& d, const MetricSource& s) {
+  PreparedSource p{clamped_source_metric(d, s), {}, d.to_lattice(s.position)};
+  p.tinv = p.metric.inverse_length_form();
+  return p;
+}
+
+InsertResult insert_source_int(OctreeData& d, const PreparedSource& s,
                                std::vector<std::int32_t>& touched) {
   InsertResult r;
-  const Metric ms = clamped_source_metric(d, s);
-  const Eigen::Matrix3d tinv = ms.inverse_length_form();
-  const Eigen::Vector3d g = d.to_lattice(s.position);
-  std::int32_t leaf = d.locate(g);
+  const Metric& ms = s.metric;
+  const Eigen::Matrix3d& tinv = s.tinv;
+  std::int32_t leaf = d.locate(s.g);
+  NodeIntersections cut;
+  bool reuse = false;  // cut holds the final leaf's intersections
   while (d.cells[leaf].level < d.params.max_depth) {
     const double size = OctreeData::cell_size(d.cells[leaf].level);
     double side = 0.0;
     for (int k = 0; k < 3; ++k) side = std::max(side, tinv.col(k).norm() * size * d.unit(k));
     if (side <= d.params.split_length) break;
-    if (!changes_any_node(d, leaf, ms, tinv)) break;
+    if (!changes_any_node(d, leaf, ms, tinv, cut)) {
+      reuse = true;
+      break;
+    }
     r.splits += d.split(leaf, &touched, nullptr);
-    leaf = d.locate(g);
+    leaf = d.locate(s.g);
   }
   std::array<std::int32_t, 27> nodes;
   const int count = real_nodes(d, leaf, nodes);
   for (int i = 0; i < count; ++i) {
     const std::int32_t n = nodes[i];
-    const Metric m = intersect(Metric::from_length_form(d.t[n]), ms);
+    Metric m;
+    if (reuse && cut.known[i]) {
+      m = cut.value[i];
+    } else {
+      if ((tinv * d.t[n]).squaredNorm() <= kSurelyInside) continue;
+      m = intersect(Metric::from_length_form(d.t[n]), ms);
+    }
     if ((m.length_form() - d.t[n]).norm() > 1e-15 * d.t[n].norm()) {
       d.set_node(n, m.length_form());
       touched.push_back(n);
