@@ -6,11 +6,9 @@
 #include <Eigen/LU>
 
 #include <cmath>
-#include <functional>
-#include <queue>
-#include <utility>
 
 #include "acsmesh/metric_gradation.hpp"
+#include "gradation_queue.hpp"
 #include "octree_algorithms.hpp"
 
 namespace acsmesh::acs {
@@ -98,24 +96,22 @@ double edge_ratio(const OctreeData& d, const std::vector<std::uint8_t>& flags, s
 }
 
 SmoothResult smooth_gradation(OctreeData& d, std::span<const std::int32_t> seeds, bool all) {
-  using Entry = std::pair<double, std::int32_t>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
-  const std::size_t n = d.t.size();
+  std::vector<GradationQueue::Entry> init;
   if (all) {
-    std::vector<Entry> init;
+    const std::size_t n = d.t.size();
     init.reserve(n);
     for (std::size_t i = 0; i < n; ++i) init.emplace_back(d.hmin[i], static_cast<std::int32_t>(i));
-    heap = decltype(heap)(std::greater<>(), std::move(init));
   } else {
-    for (std::int32_t s : seeds) heap.emplace(d.hmin[s], s);
+    init.reserve(seeds.size());
+    for (std::int32_t s : seeds) init.emplace_back(d.hmin[s], s);
   }
+  GradationQueue heap(std::move(init));
   NodeInfo info(d);
   const double beta = edge_gradation_ratio(d.params);
   SmoothResult r;
   Eigen::Matrix3d tb_new;
   while (!heap.empty()) {
-    const auto [k, a] = heap.top();
-    heap.pop();
+    const auto [k, a] = heap.pop();
     if (k != d.hmin[a]) continue;  // stale: a newer, smaller entry exists
     if (info.mark(a, SmoothScratch::kPopped)) ++r.touched;
     const std::int32_t* nbs = nullptr;
@@ -138,7 +134,7 @@ SmoothResult smooth_gradation(OctreeData& d, std::span<const std::int32_t> seeds
       if (!bound_length_form_by_gradation(ta, ta_inv, d.t[b], e, lb, tb_new, lo, hi)) continue;
       if ((tb_new - d.t[b]).norm() > kChangeTolerance * d.t[b].norm()) {
         d.set_node(b, tb_new, lo, hi);
-        heap.emplace(d.hmin[b], b);
+        heap.push(d.hmin[b], b);
         if (info.mark(b, SmoothScratch::kChanged)) ++r.changed;
       }
     }
