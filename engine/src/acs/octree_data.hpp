@@ -155,6 +155,11 @@ struct OctreeData {
   bool balanced() const;
   // Recomputes the subdivision table of a leaf from the node map.
   void refresh_subdivision(std::int32_t leaf);
+  // What refresh_subdivision gives for the same-level leaf nb touching a leaf just split (nb
+  // in direction d from it, with the split leaf's 27 grid points), without looking anything
+  // up: only the points they share can have become real, the rest of nb's table stays.
+  void share_split_points(std::int32_t nb, int dx, int dy, int dz,
+                          const std::array<std::int32_t, 27>& split_points);
 
   // Up to 6 nodes joined to node n by a leaf edge (nearest along ±x, ±y, ±z), into out;
   // returns the count. hanging (when given) is set to whether some leaf touching n is
@@ -166,6 +171,10 @@ struct OctreeData {
   std::int32_t neighbour_leaf(std::int32_t c, int dx, int dy, int dz) const;
 
   std::size_t bytes() const;
+
+ private:
+  // Stores a leaf's subdivision table, or drops it when no point at a child position is real.
+  void store_subdivision(std::int32_t leaf, const Subdivision& sd, bool any);
 };
 
 }  // namespace acsmesh::acs

@@ -292,6 +292,11 @@ void OctreeData::refresh_subdivision(std::int32_t leaf) {
       }
     }
   }
+  store_subdivision(leaf, sd, any);
+}
+
+void OctreeData::store_subdivision(std::int32_t leaf, const Subdivision& sd, bool any) {
+  Cell& c = cells[leaf];
   if (!any) {
     c.sub = -1;  // the old table (if any) stays as garbage; serialization rebuilds compactly
     return;
@@ -302,6 +307,44 @@ void OctreeData::refresh_subdivision(std::int32_t leaf) {
   } else {
     subdiv[c.sub] = sd;
   }
+}
+
+void OctreeData::share_split_points(std::int32_t nb, int dx, int dy, int dz,
+                                    const std::array<std::int32_t, 27>& split_points) {
+  const Cell& c = cells[nb];
+  if (c.first_child >= 0 || c.level >= kMaxLevels) return;  // as refresh_subdivision
+  Subdivision sd;
+  if (c.sub >= 0) {
+    sd = subdiv[c.sub];
+  } else {
+    // No real node at a child position yet: corners at the even points, -1 elsewhere.
+    for (int i = 0; i < 27; ++i) {
+      const int a = i % 3, b = (i / 3) % 3, cc = i / 9;
+      sd[i] = ((a | b | cc) & 1) ? -1 : c.corner[(a / 2) | ((b / 2) << 1) | ((cc / 2) << 2)];
+    }
+  }
+  // Along an axis where nb lies beyond the split leaf (d = +1) its side 0 is the split leaf's
+  // side 2 (and the reverse for d = −1); along d = 0 the grids coincide.
+  const int d[3] = {dx, dy, dz};
+  int lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = d[k] < 0 ? 2 : 0;
+    hi[k] = d[k] > 0 ? 0 : 2;
+  }
+  for (int cc = lo[2]; cc <= hi[2]; ++cc) {
+    for (int b = lo[1]; b <= hi[1]; ++b) {
+      for (int a = lo[0]; a <= hi[0]; ++a) {
+        const int from = (a + 2 * d[0]) + 3 * (b + 2 * d[1]) + 9 * (cc + 2 * d[2]);
+        sd[a + 3 * b + 9 * cc] = split_points[from];
+      }
+    }
+  }
+  bool any = false;
+  for (int i = 0; i < 27; ++i) {
+    const int a = i % 3, b = (i / 3) % 3, cc = i / 9;
+    if (((a | b | cc) & 1) && sd[i] >= 0) any = true;
+  }
+  store_subdivision(nb, sd, any);
 }
 
 std::size_t OctreeData::split(std::int32_t leaf, std::vector<std::int32_t>* created,
@@ -368,13 +411,15 @@ std::size_t OctreeData::split(std::int32_t leaf, std::vector<std::int32_t>* crea
   }
   set_children(leaf, first);
   cells[leaf].sub = -1;
-  // Same-level leaves touching the split one now see real nodes at their child positions.
+  // Same-level leaves touching the split one now see real nodes at their child positions,
+  // on the shared face or edge (a leaf sharing only a corner gains none).
   for (int dz = -1; dz <= 1; ++dz) {
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
-        if (dx == 0 && dy == 0 && dz == 0) continue;
+        const int axes = (dx != 0) + (dy != 0) + (dz != 0);
+        if (axes == 0 || axes == 3) continue;
         const std::int32_t nb = neighbour_leaf(leaf, dx, dy, dz);
-        if (nb >= 0 && cells[nb].level == level) refresh_subdivision(nb);
+        if (nb >= 0 && cells[nb].level == level) share_split_points(nb, dx, dy, dz, pts);
       }
     }
   }
