@@ -139,7 +139,9 @@ void collapse_edge(RemeshState& s, OpenMesh::HalfedgeHandle h) {
     const auto e1 = m.edge_handle(m.find_halfedge(v1, opp));
     merged[n_merged++] = std::make_pair(opp, s.is_feature(e1) ? s.ed(e1) : s.ed(e0));
   }
+  s.stamps.tick();
   m.collapse(h);
+  s.stamps.changed_with_ring(v1);  // v0's neighbours are v1's now
   for (int i = 0; i < n_merged; ++i) {
     const auto hh = m.find_halfedge(v1, merged[i].first);
     if (hh.is_valid()) s.ed(m.edge_handle(hh)) = merged[i].second;

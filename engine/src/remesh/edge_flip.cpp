@@ -3,7 +3,8 @@
 // ones (6 inside, 4 on a boundary) without a real loss of α — the α rule alone cannot leave a
 // symmetric local optimum such as a grid of right triangles, the valence rule does
 // (Botsch–Kobbelt). The new triangles must stay valid against the reference. Sweeps go in edge
-// index order, for determinism.
+// index order, for determinism; an edge whose test said no is not tested again until one of
+// its four vertices changes (change_stamps.hpp).
 
 #include <algorithm>
 #include <cmath>
@@ -53,36 +54,51 @@ std::size_t flip_edges(RemeshState& s) {
     if (std::isnan(a)) a = s.face_alpha(f);
     return a;
   };
+  // Whether flipping e raises α or evens out the valences (reads only e's four vertices).
+  auto flip_wanted = [&](OpenMesh::EdgeHandle e) {
+    const auto h = m.halfedge_handle(e, 0), o = m.halfedge_handle(e, 1);
+    const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
+    const auto c = m.to_vertex_handle(m.next_halfedge_handle(h));
+    const auto d = m.to_vertex_handle(m.next_halfedge_handle(o));
+    const int now = excess(a, 0) + excess(b, 0) + excess(c, 0) + excess(d, 0);
+    const int then = excess(a, -1) + excess(b, -1) + excess(c, 1) + excess(d, 1);
+    const double before = std::min(face_alpha(m.face_handle(h)), face_alpha(m.face_handle(o)));
+    // Good pairs are left alone unless the valences improve (saves most evaluations).
+    if (before > kGoodPair && then >= now) return false;
+    const Eigen::Vector3d pa = s.pos(a), pb = s.pos(b), pc = s.pos(c), pd = s.pos(d);
+    double q1, q2;
+    if (!s.triangle_ok(pa, pd, pc, s.vd(a), s.vd(d), s.vd(c), q1) ||
+        !s.triangle_ok(pd, pb, pc, s.vd(d), s.vd(b), s.vd(c), q2)) {
+      return false;
+    }
+    const double after = std::min(q1, q2);
+    const bool better =
+        after >= before + kMinGain ||
+        (then < now && after >= kValenceFlipKeep * before && after >= s.p.min_quality);
+    if (!better) return false;
+    if (after < s.p.min_quality && after <= before) return false;
+    if (!m.is_flip_ok(e)) return false;
+    return s.near_input(0.5 * (pc + pd), s.vd(c).triangle);
+  };
   std::size_t flips = 0;
   for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
     std::size_t this_sweep = 0;
     for (auto e : m.edges()) {
       if (m.status(e).deleted() || s.is_feature(e) || m.is_boundary(e)) continue;
+      // Nothing the test reads changed since it last said no (change_stamps.hpp).
+      if (s.stamps.edge_settled(e)) continue;
+      if (!flip_wanted(e)) {
+        s.stamps.edge_failed(e);
+        continue;
+      }
       const auto h = m.halfedge_handle(e, 0), o = m.halfedge_handle(e, 1);
       const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
       const auto c = m.to_vertex_handle(m.next_halfedge_handle(h));
       const auto d = m.to_vertex_handle(m.next_halfedge_handle(o));
-      const int now = excess(a, 0) + excess(b, 0) + excess(c, 0) + excess(d, 0);
-      const int then = excess(a, -1) + excess(b, -1) + excess(c, 1) + excess(d, 1);
       const auto fh = m.face_handle(h), fo = m.face_handle(o);
-      const double before = std::min(face_alpha(fh), face_alpha(fo));
-      // Good pairs are left alone unless the valences improve (saves most evaluations).
-      if (before > kGoodPair && then >= now) continue;
-      const Eigen::Vector3d pa = s.pos(a), pb = s.pos(b), pc = s.pos(c), pd = s.pos(d);
-      double q1, q2;
-      if (!s.triangle_ok(pa, pd, pc, s.vd(a), s.vd(d), s.vd(c), q1) ||
-          !s.triangle_ok(pd, pb, pc, s.vd(d), s.vd(b), s.vd(c), q2)) {
-        continue;
-      }
-      const double after = std::min(q1, q2);
-      const bool better =
-          after >= before + kMinGain ||
-          (then < now && after >= kValenceFlipKeep * before && after >= s.p.min_quality);
-      if (!better) continue;
-      if (after < s.p.min_quality && after <= before) continue;
-      if (!m.is_flip_ok(e)) continue;
-      if (!s.near_input(0.5 * (pc + pd), s.vd(c).triangle)) continue;
+      s.stamps.tick();
       m.flip(e);
+      for (auto v : {a, b, c, d}) s.stamps.changed(v);
       --valence[a.idx()];
       --valence[b.idx()];
       ++valence[c.idx()];

@@ -46,7 +46,9 @@ void split_edge(RemeshState& s, OpenMesh::EdgeHandle e, const Eigen::Vector3d& q
   const auto a = m.from_vertex_handle(h0), b = m.to_vertex_handle(h0);
   const auto v = m.add_vertex(TriMesh::Point(q.x(), q.y(), q.z()));
   s.vd(v) = dq;
+  s.stamps.tick();
   m.split(e, v);
+  s.stamps.changed_with_ring(v);
   for (auto out : m.voh_range(v)) {
     const auto w = m.to_vertex_handle(out);
     s.ed(m.edge_handle(out)) = (w == a || w == b) ? ed : EdgeData{};

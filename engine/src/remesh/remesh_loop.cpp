@@ -158,6 +158,7 @@ RemeshResult remesh(const TriangulatedMesh& start, const ReferenceGeometry& refe
   }
   m.remove_property(s.vdata);
   m.remove_property(s.edata);
+  s.stamps.remove_properties();
   m.update_face_normals();
   r.mesh = std::move(m);
   r.stats = stats;

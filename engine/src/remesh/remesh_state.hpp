@@ -14,6 +14,7 @@
 #include "acsmesh/mesh_types.hpp"
 #include "acsmesh/reference_geometry.hpp"
 #include "acsmesh/remesher.hpp"
+#include "remesh/change_stamps.hpp"
 
 namespace acsmesh::remesh_ops {
 
@@ -46,6 +47,9 @@ class RemeshState {
   std::vector<Eigen::Vector3d> input_points;  // of the triangulated input (curve chains index it)
   OpenMesh::VPropHandleT<VertexData> vdata;
   OpenMesh::EPropHandleT<EdgeData> edata;
+  // When each vertex last changed and where smoothing and flips failed (change_stamps.hpp);
+  // every change in the loop must be stamped here.
+  ChangeStamps stamps{mesh};
 
   VertexData& vd(OpenMesh::VertexHandle v) { return mesh.property(vdata, v); }
   const VertexData& vd(OpenMesh::VertexHandle v) const { return mesh.property(vdata, v); }

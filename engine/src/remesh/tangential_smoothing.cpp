@@ -6,7 +6,8 @@
 // min(old worst, kQualityFloor). Vertices are visited colour by colour (Gauss–Seidel over a
 // greedy vertex colouring in index order): no two vertices of one colour share an edge or a
 // face, so each colour's moves run in parallel and read only other colours' state, and the
-// result does not depend on the thread count.
+// result does not depend on the thread count. A vertex that stayed put is not tried again
+// until it or a neighbour changes (change_stamps.hpp): the same step would leave it again.
 
 #include <algorithm>
 #include <array>
@@ -74,6 +75,7 @@ bool try_move(RemeshState& s, OpenMesh::VertexHandle v, const Eigen::Vector3d& q
   }
   m.set_point(v, TriMesh::Point(q.x(), q.y(), q.z()));
   s.vd(v) = dq;
+  s.stamps.changed(v);
   std::size_t i = 0;
   for (auto f : m.vf_range(v)) cache.alpha[f.idx()] = pending[i++];
   return true;
@@ -141,12 +143,21 @@ std::size_t smooth_vertices(RemeshState& s) {
   cache.alpha.assign(s.mesh.n_faces(), std::numeric_limits<double>::quiet_NaN());
   tbb::combinable<std::size_t> moves([] { return std::size_t{0}; });
   for (const auto& group : colour_groups(s)) {
+    // One tick per colour: a colour's moves read no state its other members write.
+    s.stamps.tick();
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, group.size(), kGrain),
                       [&](const tbb::blocked_range<std::size_t>& r) {
                         std::vector<double> pending;
                         std::size_t& count = moves.local();
                         for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                          if (smooth_vertex(s, group[i], cache, pending)) ++count;
+                          const OpenMesh::VertexHandle v = group[i];
+                          // Nothing v's step reads changed since it last stayed put.
+                          if (s.stamps.vertex_settled(v)) continue;
+                          if (smooth_vertex(s, v, cache, pending)) {
+                            ++count;
+                          } else {
+                            s.stamps.vertex_failed(v);
+                          }
                         }
                       });
   }

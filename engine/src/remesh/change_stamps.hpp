@@ -1,0 +1,82 @@
+#pragma once
+// Change stamps of the remeshing loop: when each vertex last changed (moved, got new vertex
+// data, or had its one-ring or incident edges edited), on a clock that ticks before every
+// change. An operator whose test on a vertex or edge fails records the clock on it; while
+// nothing that test reads carries a later stamp, the test would fail again exactly the same
+// way, so the operator skips it. The output is bit-identical to re-running every test; only
+// the settled parts of the mesh stop costing time in later sweeps.
+
+#include <cstdint>
+
+#include "acsmesh/mesh_types.hpp"
+
+namespace acsmesh::remesh_ops {
+
+class ChangeStamps {
+ public:
+  // Stamps are mesh properties so that they follow the handles through garbage collection.
+  explicit ChangeStamps(TriMesh& mesh) : mesh_(mesh) {
+    mesh_.add_property(changed_);
+    mesh_.add_property(vertex_failed_);
+    mesh_.add_property(edge_failed_);
+  }
+  ChangeStamps(const ChangeStamps&) = delete;
+  ChangeStamps& operator=(const ChangeStamps&) = delete;
+
+  void remove_properties() {
+    mesh_.remove_property(changed_);
+    mesh_.remove_property(vertex_failed_);
+    mesh_.remove_property(edge_failed_);
+  }
+
+  // Starts a new change: every stamp given until the next tick is later than every failure
+  // recorded before this call. Not thread-safe; parallel sweeps tick once before each batch
+  // whose members do not read each other's state.
+  void tick() { ++clock_; }
+  void changed(OpenMesh::VertexHandle v) { mesh_.property(changed_, v) = clock_; }
+  void changed_with_ring(OpenMesh::VertexHandle v) {
+    changed(v);
+    for (auto w : mesh_.vv_range(v)) changed(w);
+  }
+
+  // A failed test of v that reads only v and its neighbours.
+  void vertex_failed(OpenMesh::VertexHandle v) { mesh_.property(vertex_failed_, v) = clock_; }
+  void vertex_retry(OpenMesh::VertexHandle v) { mesh_.property(vertex_failed_, v) = kNever; }
+  bool vertex_settled(OpenMesh::VertexHandle v) const {
+    const std::uint64_t failed = mesh_.property(vertex_failed_, v);
+    if (failed == kNever || stamp(v) > failed) return false;
+    for (auto w : mesh_.vv_range(v)) {
+      if (stamp(w) > failed) return false;
+    }
+    return true;
+  }
+
+  // A failed test of e that reads only its ends and the opposite vertices of its triangles.
+  void edge_failed(OpenMesh::EdgeHandle e) { mesh_.property(edge_failed_, e) = clock_; }
+  void edge_retry(OpenMesh::EdgeHandle e) { mesh_.property(edge_failed_, e) = kNever; }
+  bool edge_settled(OpenMesh::EdgeHandle e) const {
+    const std::uint64_t failed = mesh_.property(edge_failed_, e);
+    if (failed == kNever) return false;
+    for (int side = 0; side < 2; ++side) {
+      const auto h = mesh_.halfedge_handle(e, side);
+      if (stamp(mesh_.to_vertex_handle(h)) > failed) return false;
+      if (!mesh_.is_boundary(h) &&
+          stamp(mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h))) > failed) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+ private:
+  static constexpr std::uint64_t kNever = 0;  // no failure recorded: test it
+  std::uint64_t stamp(OpenMesh::VertexHandle v) const { return mesh_.property(changed_, v); }
+
+  TriMesh& mesh_;
+  std::uint64_t clock_ = 1;  // above kNever, so a failure is always recorded as one
+  OpenMesh::VPropHandleT<std::uint64_t> changed_;
+  OpenMesh::VPropHandleT<std::uint64_t> vertex_failed_;
+  OpenMesh::EPropHandleT<std::uint64_t> edge_failed_;
+};
+
+}  // namespace acsmesh::remesh_ops
