@@ -1,5 +1,5 @@
-// The remeshing loop: split, collapse, flip, smooth, repeated until no split or collapse is
-// left or the pass limit is reached; the mesh is compacted once per pass.
+// The remeshing loop: split, collapse, flip, smooth, repeated until (almost) no split or
+// collapse is left, they stall, or the pass limit is reached; the mesh is compacted once per pass.
 
 #include <chrono>
 #include <cmath>
@@ -9,6 +9,7 @@
 #include "acsmesh/polygon_triangulation.hpp"
 #include "acsmesh/prepared_mesh.hpp"
 #include "acsmesh/remesher.hpp"
+#include "remesh/loop_convergence.hpp"
 #include "remesh/remesh_state.hpp"
 
 namespace acsmesh {
@@ -48,7 +49,6 @@ void RemeshParameters::validate() const {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kConvergedShare = 1e-3;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -105,6 +105,7 @@ RemeshResult remesh(const TriangulatedMesh& start, const ReferenceGeometry& refe
     if (progress && !progress(fraction)) throw RemeshCancelled();
   };
   report(0.0);
+  remesh_ops::LoopConvergence convergence;
   for (int pass = 0; pass < params.max_passes; ++pass) {
     // A report after every operator, not only every pass, so that a cancelled call or a passed
     // deadline stops within one operator's sweep even on large meshes.
@@ -135,9 +136,8 @@ RemeshResult remesh(const TriangulatedMesh& start, const ReferenceGeometry& refe
     stats.collapses += collapses;
     ++stats.passes;
     report(static_cast<double>(pass + 1) / params.max_passes);
-    // Converged when (almost) no edge is out of bounds: the last few splits and collapses
-    // often undo each other where the metric varies fast.
-    if (static_cast<double>(splits + collapses) <= kConvergedShare * s.mesh.n_edges()) break;
+    // Converged, or only oscillating where the metric varies fast (loop_convergence.hpp).
+    if (convergence.done_after(splits + collapses, s.mesh.n_edges())) break;
   }
 
   // The few triangles the loop's rules leave far below the α aim (docs/remeshing.md).
