@@ -7,6 +7,7 @@
 // the settled parts of the mesh stop costing time in later sweeps.
 
 #include <cstdint>
+#include <limits>
 
 #include "acsmesh/mesh_types.hpp"
 
@@ -32,7 +33,11 @@ class ChangeStamps {
   // Starts a new change: every stamp given until the next tick is later than every failure
   // recorded before this call. Not thread-safe; parallel sweeps tick once before each batch
   // whose members do not read each other's state.
-  void tick() { ++clock_; }
+  void tick() {
+    // At the end of the range every recorded failure is forgotten (the tests just run again).
+    if (clock_ == std::numeric_limits<std::uint32_t>::max()) restart();
+    ++clock_;
+  }
   void changed(OpenMesh::VertexHandle v) { mesh_.property(changed_, v) = clock_; }
   void changed_with_ring(OpenMesh::VertexHandle v) {
     changed(v);
@@ -43,7 +48,7 @@ class ChangeStamps {
   void vertex_failed(OpenMesh::VertexHandle v) { mesh_.property(vertex_failed_, v) = clock_; }
   void vertex_retry(OpenMesh::VertexHandle v) { mesh_.property(vertex_failed_, v) = kNever; }
   bool vertex_settled(OpenMesh::VertexHandle v) const {
-    const std::uint64_t failed = mesh_.property(vertex_failed_, v);
+    const std::uint32_t failed = mesh_.property(vertex_failed_, v);
     if (failed == kNever || stamp(v) > failed) return false;
     for (auto w : mesh_.vv_range(v)) {
       if (stamp(w) > failed) return false;
@@ -55,7 +60,7 @@ class ChangeStamps {
   void edge_failed(OpenMesh::EdgeHandle e) { mesh_.property(edge_failed_, e) = clock_; }
   void edge_retry(OpenMesh::EdgeHandle e) { mesh_.property(edge_failed_, e) = kNever; }
   bool edge_settled(OpenMesh::EdgeHandle e) const {
-    const std::uint64_t failed = mesh_.property(edge_failed_, e);
+    const std::uint32_t failed = mesh_.property(edge_failed_, e);
     if (failed == kNever) return false;
     for (int side = 0; side < 2; ++side) {
       const auto h = mesh_.halfedge_handle(e, side);
@@ -69,14 +74,24 @@ class ChangeStamps {
   }
 
  private:
-  static constexpr std::uint64_t kNever = 0;  // no failure recorded: test it
-  std::uint64_t stamp(OpenMesh::VertexHandle v) const { return mesh_.property(changed_, v); }
+  static constexpr std::uint32_t kNever = 0;  // no failure recorded: test it
+  void restart() {
+    for (auto v : mesh_.vertices()) {
+      mesh_.property(changed_, v) = 0;
+      mesh_.property(vertex_failed_, v) = kNever;
+    }
+    for (auto e : mesh_.edges()) mesh_.property(edge_failed_, e) = kNever;
+    clock_ = 1;
+  }
+  std::uint32_t stamp(OpenMesh::VertexHandle v) const { return mesh_.property(changed_, v); }
 
   TriMesh& mesh_;
-  std::uint64_t clock_ = 1;  // above kNever, so a failure is always recorded as one
-  OpenMesh::VPropHandleT<std::uint64_t> changed_;
-  OpenMesh::VPropHandleT<std::uint64_t> vertex_failed_;
-  OpenMesh::EPropHandleT<std::uint64_t> edge_failed_;
+  // 32 bits are plenty for a tick per split, collapse, flip or smoothing colour and keep the
+  // stamps at 4 bytes each (bunny_loop2's start mesh has 1.6 M edges; 64 bits added 41 MB).
+  std::uint32_t clock_ = 1;  // above kNever, so a failure is always recorded as one
+  OpenMesh::VPropHandleT<std::uint32_t> changed_;
+  OpenMesh::VPropHandleT<std::uint32_t> vertex_failed_;
+  OpenMesh::EPropHandleT<std::uint32_t> edge_failed_;
 };
 
 }  // namespace acsmesh::remesh_ops
