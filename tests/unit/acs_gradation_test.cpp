@@ -20,13 +20,6 @@ namespace {
 using testing::sphere_sources;
 using testing::unit_box;
 
-ControlSpaceParameters params() {
-  ControlSpaceParameters p;
-  p.h_max = 0.2;
-  p.h_min = 1e-4;
-  return p;
-}
-
 std::vector<MetricSource> mixed_sources(int count, unsigned seed) {
   // Sphere sources plus a few strongly anisotropic, randomly rotated point sources.
   std::vector<MetricSource> s = sphere_sources(count, seed, 0.01);
@@ -89,7 +82,7 @@ SegmentWorst worst_segment_gradation(const ControlSpace& cs, unsigned seed) {
 TEST(AcsGradation, BoundedAlongEveryOctreeEdgeForAnisotropicFields) {
   std::srand(3);
   for (BuildMethod method : {BuildMethod::kIntersection, BuildMethod::kAverage}) {
-    OctreeControlSpace cs(unit_box(), params());
+    OctreeControlSpace cs(unit_box(), testing::test_parameters());
     cs.build(mixed_sources(400, 21), method);
     EXPECT_LE(worst_edge_gradation(cs), cs.parameters().beta * 1.01);
   }
@@ -103,7 +96,7 @@ TEST(AcsGradation, BoundedAlongRandomSegmentsForIsotropicFields) {
   for (int i = 0; i < 40; ++i)
     s.push_back({testing::random_point(rng, unit_box()), Metric::isotropic(0.003)});
   for (BuildMethod method : {BuildMethod::kIntersection, BuildMethod::kAverage}) {
-    OctreeControlSpace cs(unit_box(), params());
+    OctreeControlSpace cs(unit_box(), testing::test_parameters());
     cs.build(s, method);
     EXPECT_LE(worst_edge_gradation(cs), cs.parameters().beta * 1.01);
     const SegmentWorst worst = worst_segment_gradation(cs, 29);
@@ -126,7 +119,7 @@ TEST(AcsGradation, OctreeBoundedAlongRandomSegmentsForAnisotropicFields) {
   int set = 0;
   for (const auto& s : anisotropic_sets()) {
     for (BuildMethod method : {BuildMethod::kIntersection, BuildMethod::kAverage}) {
-      OctreeControlSpace cs(unit_box(), params());
+      OctreeControlSpace cs(unit_box(), testing::test_parameters());
       cs.build(s, method);
       const SegmentWorst worst = worst_segment_gradation(cs, 31 + set);
       EXPECT_LE(worst.local, cs.parameters().beta * 1.01)
@@ -143,7 +136,7 @@ TEST(AcsGradation, UniformGridBoundedAlongRandomSegmentsForAnisotropicFields) {
   int set = 0;
   for (const auto& s : anisotropic_sets()) {
     for (BuildMethod method : {BuildMethod::kIntersection, BuildMethod::kAverage}) {
-      UniformGridControlSpace cs(unit_box(), params(), 41);
+      UniformGridControlSpace cs(unit_box(), testing::test_parameters(), 41);
       cs.build(s, method);
       const SegmentWorst worst = worst_segment_gradation(cs, 37 + set);
       EXPECT_LE(worst.local, cs.parameters().beta * 1.01)
@@ -158,7 +151,7 @@ TEST(AcsGradation, UniformGridBoundedAlongRandomSegmentsForAnisotropicFields) {
 
 TEST(AcsGradation, EdgeModeBoundsEdgesOnlyAndDiagonalsExceedBeta) {
   // The authors' rule (β on axis edges) is weaker along diagonals: why kSegments is default.
-  ControlSpaceParameters p = params();
+  ControlSpaceParameters p = testing::test_parameters();
   p.gradation = GradationMode::kEdges;
   OctreeControlSpace cs(unit_box(), p);
   const MetricSource s{Eigen::Vector3d(0.5, 0.5, 0.5), Metric::isotropic(0.002)};
@@ -182,7 +175,7 @@ TEST(AcsGradation, EdgeModeBoundsEdgesOnlyAndDiagonalsExceedBeta) {
 // Reference: sweep every edge in both directions until nothing changes; returns the worst δ_T
 // between that fixpoint and the heap-ordered smoothing of the same raw field.
 double heap_vs_sweeps(const std::vector<MetricSource>& sources) {
-  OctreeControlSpace cs(unit_box(), params());
+  OctreeControlSpace cs(unit_box(), testing::test_parameters());
   cs.update(sources, /*smooth=*/false);
   // Reference: sweep every edge in both directions until nothing changes.
   std::vector<Eigen::Vector3d> x;
@@ -239,13 +232,13 @@ TEST(AcsGradation, IncrementalUpdateMatchesRebuildAndStaysLocal) {
     n.normalize();
     extra.push_back({Eigen::Vector3d::Constant(0.5) + 0.35 * n, Metric::isotropic(0.004)});
   }
-  OctreeControlSpace live(unit_box(), params());
+  OctreeControlSpace live(unit_box(), testing::test_parameters());
   live.build(base, BuildMethod::kIntersection);
   const std::size_t nodes = live.stats().nodes;
   const ControlSpaceUpdateReport rep = live.update(extra);
   std::vector<MetricSource> all = base;
   all.insert(all.end(), extra.begin(), extra.end());
-  OctreeControlSpace full(unit_box(), params());
+  OctreeControlSpace full(unit_box(), testing::test_parameters());
   full.build(all, BuildMethod::kIntersection);
   // Same field at every source and at points near the sphere, within δ_T <= 0.25.
   double worst = 0.0;
@@ -269,7 +262,7 @@ TEST(AcsGradation, RepeatedUpdatesMatchUpdatesOfAFreshCopy) {
   // Smoothing keeps per-node state between runs and resets only what it used; a space that
   // has been built and updated must then behave exactly like a freshly loaded copy of itself.
   for (GradationMode mode : {GradationMode::kSegments, GradationMode::kEdges}) {
-    ControlSpaceParameters p = params();
+    ControlSpaceParameters p = testing::test_parameters();
     p.gradation = mode;
     OctreeControlSpace live(unit_box(), p);
     live.build(sphere_sources(2000, 81, 0.01), BuildMethod::kIntersection);

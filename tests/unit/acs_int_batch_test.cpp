@@ -11,20 +11,13 @@
 namespace acsmesh {
 namespace {
 
-ControlSpaceParameters params() {
-  ControlSpaceParameters p;
-  p.h_max = 0.2;
-  p.h_min = 1e-4;
-  return p;
-}
-
 // Sources are prepared in parallel chunks of 4096 but inserted in their order: the tree and
 // every tensor must not depend on the thread count or on where chunks begin.
 TEST(AcsIntBatch, SameBytesForAnyThreadCountAndAsOneSourceAtATime) {
   const std::vector<MetricSource> sources = testing::sphere_sources(9000, 11, 0.01);
   const auto build_with = [&](int threads) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-    OctreeControlSpace cs(testing::unit_box(), params());
+    OctreeControlSpace cs(testing::unit_box(), testing::test_parameters());
     cs.build(sources, BuildMethod::kIntersection);
     return serialize_control_space(cs);
   };
@@ -32,9 +25,9 @@ TEST(AcsIntBatch, SameBytesForAnyThreadCountAndAsOneSourceAtATime) {
   EXPECT_EQ(one, build_with(2));
   EXPECT_EQ(one, build_with(4));
 
-  OctreeControlSpace batch(testing::unit_box(), params());
+  OctreeControlSpace batch(testing::unit_box(), testing::test_parameters());
   batch.update(sources, false);
-  OctreeControlSpace single(testing::unit_box(), params());
+  OctreeControlSpace single(testing::unit_box(), testing::test_parameters());
   for (const MetricSource& s : sources) single.update({&s, 1}, false);
   EXPECT_EQ(serialize_control_space(batch), serialize_control_space(single));
 }

@@ -290,9 +290,7 @@ namespace {
 TEST(AcsOctreeQueries, SortedBatchEqualsSingleQueriesInsideAndOutsideTheBox) {
   // The batched path visits points in Morton order with a leaf cache; results must land at
   // their own index and equal the single-point query exactly, also for clamped points.
-  ControlSpaceParameters p;
-  p.h_max = 0.2;
-  p.h_min = 1e-4;
+  const ControlSpaceParameters p = testing::test_parameters();
   OctreeControlSpace cs(testing::unit_box(), p);
   cs.build(testing::sphere_sources(800, 61, 0.01), BuildMethod::kIntersection);
   std::mt19937_64 rng(62);
@@ -317,9 +315,7 @@ TEST(AcsOctreeQueries, ClusteredBatchWithSharedDescentsEqualsSingleQueries) {
   // Points packed near the refined sphere (many per leaf, neighbours differing in deep levels
   // only), plus points across root cells and outside the box: the batched path starts each
   // descent from the cell shared with the previous point, and must land in the same leaf.
-  ControlSpaceParameters p;
-  p.h_max = 0.2;
-  p.h_min = 1e-4;
+  const ControlSpaceParameters p = testing::test_parameters();
   OctreeControlSpace cs(testing::unit_box(), p);
   cs.build(testing::sphere_sources(3000, 71, 0.003), BuildMethod::kIntersection);
   ASSERT_GE(cs.stats().max_depth, 5);

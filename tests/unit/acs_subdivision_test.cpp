@@ -1,5 +1,7 @@
 #include "acs/octree_data.hpp"
 
+#include "acs_test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <optional>
@@ -20,9 +22,7 @@ std::optional<Subdivision> table(const OctreeData& d, std::int32_t leaf) {
 // many splits of random leaves with the balancing splits they cause.
 TEST(AcsSubdivision, TablesKeptBySplitsEqualFullLookups) {
   OctreeData d;
-  ControlSpaceParameters p;
-  p.h_max = 0.2;
-  p.h_min = 1e-4;
+  const ControlSpaceParameters p = acsmesh::testing::test_parameters();
   d.init(Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d(1.0, 0.7, 0.5)), p);
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<> u(0.0, 1.0);

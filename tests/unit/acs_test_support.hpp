@@ -17,6 +17,14 @@ inline Eigen::AlignedBox3d unit_box() {
   return Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones());
 }
 
+// The size bounds the control-space tests build with: h in [1e-4, 0.2] over the unit box.
+inline ControlSpaceParameters test_parameters() {
+  ControlSpaceParameters p;
+  p.h_max = 0.2;
+  p.h_min = 1e-4;
+  return p;
+}
+
 inline Eigen::Vector3d random_point(std::mt19937_64& rng, const Eigen::AlignedBox3d& b) {
   std::uniform_real_distribution<> u(0.0, 1.0);
   return b.min() + Eigen::Vector3d(u(rng), u(rng), u(rng)).cwiseProduct(b.sizes());

@@ -18,15 +18,8 @@ namespace {
 using testing::sphere_sources;
 using testing::unit_box;
 
-ControlSpaceParameters params() {
-  ControlSpaceParameters p;
-  p.h_max = 0.2;
-  p.h_min = 1e-4;
-  return p;
-}
-
 TEST(AcsUniformGrid, ConstantFieldAndClampedQueries) {
-  UniformGridControlSpace g(unit_box(), params(), 9);
+  UniformGridControlSpace g(unit_box(), testing::test_parameters(), 9);
   EXPECT_EQ(g.stats().nodes, 729u);
   EXPECT_LE(testing::rel_diff(g.metric_at(Eigen::Vector3d(7, -3, 0.5)).length_form(),
                               0.2 * Eigen::Matrix3d::Identity()),
@@ -34,7 +27,7 @@ TEST(AcsUniformGrid, ConstantFieldAndClampedQueries) {
   const MetricSource s{Eigen::Vector3d(0.5, 0.5, 0.5), Metric::isotropic(0.01)};
   g.update(std::span(&s, 1));
   EXPECT_NEAR(g.metric_at(s.position).sizes()(2), 0.01, 1e-12);  // on a grid node
-  EXPECT_THROW(UniformGridControlSpace(unit_box(), params(), 1), InputError);
+  EXPECT_THROW(UniformGridControlSpace(unit_box(), testing::test_parameters(), 1), InputError);
 }
 
 TEST(AcsUniformGrid, OctreeAgreesWithTheGridOnASmoothField) {
@@ -43,9 +36,9 @@ TEST(AcsUniformGrid, OctreeAgreesWithTheGridOnASmoothField) {
   std::vector<MetricSource> s = sphere_sources(3000, 61, 0.03);
   for (auto& x : s) x.metric = Metric::isotropic(x.metric.sizes()(0));
   for (BuildMethod method : {BuildMethod::kIntersection, BuildMethod::kAverage}) {
-    OctreeControlSpace oct(unit_box(), params());
+    OctreeControlSpace oct(unit_box(), testing::test_parameters());
     oct.build(s, method);
-    UniformGridControlSpace grid(unit_box(), params(), 65);
+    UniformGridControlSpace grid(unit_box(), testing::test_parameters(), 65);
     grid.build(s, method);
     std::mt19937_64 rng(67);
     std::normal_distribution<> n;
