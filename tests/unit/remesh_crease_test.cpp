@@ -42,7 +42,9 @@ PolygonSoup lens_with_a_narrow_strip() {
       start.push_back(static_cast<std::uint32_t>(soup.points.size()));
       for (int k = 0; k < segments; ++k) soup.points.push_back(cap_point(rings[i], k, side));
     }
-    auto at = [&](std::size_t ring, int k) { return start[ring] + static_cast<std::uint32_t>(k % segments); };
+    auto at = [&](std::size_t ring, int k) {
+      return start[ring] + static_cast<std::uint32_t>(k % segments);
+    };
     for (int k = 0; k < segments; ++k) {
       // Counter-clockwise seen from outside: the top cap from +z, the bottom one from −z.
       std::uint32_t f[3] = {pole, at(0, k), at(0, k + 1)};

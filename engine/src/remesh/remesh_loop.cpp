@@ -84,7 +84,8 @@ void initialise(remesh_ops::RemeshState& s, const TriangulatedMesh& start) {
       // the side with the larger triangles, and on a crease sharper than 90° the other side's
       // triangles would then face away from it.
       if (c.triangle != kNoTriangle && c.other_triangle != kNoTriangle) {
-        const Eigen::Vector3d b = s.triangle_normals[c.triangle] + s.triangle_normals[c.other_triangle];
+        const Eigen::Vector3d b =
+            s.triangle_normals[c.triangle] + s.triangle_normals[c.other_triangle];
         if (b.norm() > 1e-6) d.normal = b.normalized();
       }
     }
