@@ -69,10 +69,25 @@ cli download "$s" --result -o "$tmp/result_after.drc" >/dev/null
 check "CLI download of the result: same bytes" cmp -s "$tmp/result_before.drc" "$tmp/result_after.drc"
 cli download "$s" -o "$tmp/input_after.drc" >/dev/null
 check "CLI download of the input: same bytes" cmp -s "$tmp/input_before.drc" "$tmp/input_after.drc"
-drive remesh "$s" >"$tmp/remesh.json"
+# Remesh and AddMetricSources are not retried by the client on UNAVAILABLE (docs/deployment.md):
+# their caller decides. On a loaded machine the calls since the kill can outlast fail_timeout,
+# and nginx then tries the dead replica again for one call, which may be one of these two. Like
+# such a caller, try once more, and only when that UNAVAILABLE was a new nginx 502.
+again_after_502() {
+  local before out
+  before=$(bad_gateway)
+  out=$(drive "$@") && { printf '%s\n' "$out"; return 0; }
+  if [ "$out" != UNAVAILABLE ] || [ "$(bad_gateway)" -le "$before" ]; then
+    printf '%s\n' "$out"
+    return 1
+  fi
+  echo "drive $1: nginx's 502 after fail_timeout ran out, tried once more" >&2
+  drive "$@"
+}
+again_after_502 remesh "$s" >"$tmp/remesh.json"
 check "a new Remesh gives the same result" \
   test "$(field "$tmp/remesh.json" result_sha)" = "$(field "$tmp/before.json" download_sha)"
-v=$(drive add "$s")
+v=$(again_after_502 add "$s")
 check "the session takes changes on its new replica (control space version 3)" test "$v" = 3
 
 # -- the dead replica's down mark runs out after fail_timeout (10 s): nginx tries it again for
