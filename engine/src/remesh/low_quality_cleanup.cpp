@@ -274,6 +274,7 @@ bool try_flips(RemeshState& s, FH f) {
 std::size_t clean_low_quality(RemeshState& s) {
   TriMesh& m = s.mesh;
   std::size_t changes = 0;
+  s.folded_facets_tolerated = true;
   for (int round = 0; round < kMaxRounds; ++round) {
     std::vector<std::pair<double, int>> queue;
     for (auto f : m.faces()) {
@@ -293,6 +294,7 @@ std::size_t clean_low_quality(RemeshState& s) {
     changes += this_round;
     if (this_round == 0) break;
   }
+  s.folded_facets_tolerated = false;
   return changes;
 }
 

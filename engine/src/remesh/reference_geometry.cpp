@@ -158,6 +158,14 @@ Eigen::Vector3d ReferenceGeometry::triangle_normal(std::uint32_t t) const {
 std::span<const Eigen::Vector3d> ReferenceGeometry::triangle_normals() const {
   return d_->triangle_normals;
 }
+Eigen::Vector3d ReferenceGeometry::surrounding_normal(std::uint32_t t) const {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::uint32_t v : d_->triangles.at(t)) {
+    for (std::uint32_t k = d_->vertex_triangle_start[v]; k < d_->vertex_triangle_start[v + 1]; ++k)
+      sum += d_->triangle_normals[d_->vertex_triangles[k]];
+  }
+  return sum;
+}
 double ReferenceGeometry::diagonal() const {
   return d_->diagonal;
 }

@@ -77,13 +77,16 @@ bool RemeshState::triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b
   // Every corner's own reference normal must also see the triangle's front side, so that a
   // triangle spanning a sharp crease cannot fold over it.
   // The input facet under each free corner must see it from the front as well: vertex normals
-  // of patches can miss a fold of the input that its facets show. (Feature vertices sit on
-  // several facets, their hint is just one of them.)
+  // of patches can miss a fold of the input that its facets show. A facet turned against all its
+  // neighbours (a folded sliver of a scan) does not count when the surface around it sees the
+  // triangle from the front, as in the quality report's inversion count. (Feature vertices sit
+  // on several facets, their hint is just one of them.)
   for (const VertexData* d : {&da, &db, &dc}) {
     if (n.dot(d->normal) <= 0) return false;
     const bool free_vertex = !d->corner && d->curve == kNoCurve;
     if (free_vertex && d->triangle < triangle_normals.size() &&
-        n.dot(triangle_normals[d->triangle]) <= 0) {
+        n.dot(triangle_normals[d->triangle]) <= 0 &&
+        (!folded_facets_tolerated || n.dot(ref.surrounding_normal(d->triangle)) <= 0)) {
       return false;
     }
   }

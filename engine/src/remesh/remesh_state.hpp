@@ -42,7 +42,9 @@ class RemeshState {
   const ControlSpace& cs;
   const RemeshParameters& p;
   double cos_max_normal_angle;
-  double feature_chord_tolerance;                     // absolute, see RemeshParameters
+  double feature_chord_tolerance;  // absolute, see RemeshParameters
+  // Set by the cleanup only: triangle_ok judges a folded input facet by the surface around it.
+  bool folded_facets_tolerated = false;
   std::span<const Eigen::Vector3d> triangle_normals;  // ref.triangle_normals(), looked up often
   std::vector<Eigen::Vector3d> input_points;  // of the triangulated input (curve chains index it)
   OpenMesh::VPropHandleT<VertexData> vdata;
