@@ -53,9 +53,9 @@ struct CurveProjection {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
   Eigen::Vector3d tangent = Eigen::Vector3d::UnitX();
   std::uint32_t segment = 0;  // index into the curve's chain (vertex segment .. segment+1)
-  std::uint32_t triangle = kNoTriangle;  // an input triangle incident to that segment
+  std::uint32_t triangle = kNoTriangle;        // an input triangle incident to that segment
   std::uint32_t other_triangle = kNoTriangle;  // the one on its other side (none on a boundary)
-  bool on_fit = false;                   // true: on the fitted curve; false: on the polyline
+  bool on_fit = false;                         // true: on the fitted curve; false: on the polyline
 };
 
 struct ReferenceStats {
@@ -102,6 +102,8 @@ class ReferenceGeometry {
   Eigen::Vector3d triangle_normal(std::uint32_t t) const;
   // All unit triangle normals, indexed by triangle (for callers that test them in inner loops).
   std::span<const Eigen::Vector3d> triangle_normals() const;
+  // Points of the triangulated input, indexed by its vertex indices.
+  std::span<const Eigen::Vector3d> input_points() const;
   double diagonal() const;
   const ReferenceStats& stats() const;
 

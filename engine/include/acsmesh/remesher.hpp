@@ -62,5 +62,10 @@ class RemeshCancelled : public std::runtime_error {
 RemeshResult remesh(const TriangulatedMesh& start, const ReferenceGeometry& reference,
                     const ControlSpace& cs, const RemeshParameters& p = {},
                     const std::function<bool(double)>& progress = {});
+// The same, editing start.mesh in place instead of a copy of it (a large start mesh is not
+// copied; start.mesh is left in an unspecified state). Same result.
+RemeshResult remesh(TriangulatedMesh&& start, const ReferenceGeometry& reference,
+                    const ControlSpace& cs, const RemeshParameters& p = {},
+                    const std::function<bool(double)>& progress = {});
 
 }  // namespace acsmesh

@@ -158,6 +158,9 @@ Eigen::Vector3d ReferenceGeometry::triangle_normal(std::uint32_t t) const {
 std::span<const Eigen::Vector3d> ReferenceGeometry::triangle_normals() const {
   return d_->triangle_normals;
 }
+std::span<const Eigen::Vector3d> ReferenceGeometry::input_points() const {
+  return d_->points;
+}
 double ReferenceGeometry::diagonal() const {
   return d_->diagonal;
 }

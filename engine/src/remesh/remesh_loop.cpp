@@ -101,6 +101,12 @@ void initialise(remesh_ops::RemeshState& s, const TriangulatedMesh& start) {
 RemeshResult remesh(const TriangulatedMesh& start, const ReferenceGeometry& reference,
                     const ControlSpace& cs, const RemeshParameters& params,
                     const std::function<bool(double)>& progress) {
+  return remesh(TriangulatedMesh(start), reference, cs, params, progress);
+}
+
+RemeshResult remesh(TriangulatedMesh&& start, const ReferenceGeometry& reference,
+                    const ControlSpace& cs, const RemeshParameters& params,
+                    const std::function<bool(double)>& progress) {
   params.validate();
   if (start.edge_flags.size() != start.mesh.n_edges() ||
       start.vertex_flags.size() != start.mesh.n_vertices() ||
@@ -108,8 +114,6 @@ RemeshResult remesh(const TriangulatedMesh& start, const ReferenceGeometry& refe
     throw std::invalid_argument("remesh: start mesh does not match its flags or reference");
   }
   remesh_ops::RemeshState s(start.mesh, reference, cs, params);
-  s.input_points.reserve(start.mesh.n_vertices());
-  for (auto v : start.mesh.vertices()) s.input_points.push_back(to_eigen(start.mesh.point(v)));
   initialise(s, start);
   RemeshStats stats;
   auto report = [&](double fraction) {

@@ -168,20 +168,28 @@ RemeshOutcome remesh_with_control_space(const PreparedMesh& prepared,
   RemeshOutcome out;
   auto t0 = Clock::now();
   reporter.report(PipelineStage::kTriangulate, 0.0);
-  TriangulatedMesh start = triangulate_polygons(prepared);
-  out.quality.stage_seconds.emplace_back(to_string(PipelineStage::kTriangulate), seconds_since(t0));
+  std::optional<ReferenceGeometry> reference;
+  {
+    // Scoped: the remesh edits the start mesh itself, and the mesh it leaves is dropped here.
+    // (OpenMesh meshes cannot be moved, std::move copies them, so no copy is kept beside it.)
+    TriangulatedMesh start = triangulate_polygons(prepared);
+    out.quality.stage_seconds.emplace_back(to_string(PipelineStage::kTriangulate),
+                                           seconds_since(t0));
 
-  t0 = Clock::now();
-  reporter.report(PipelineStage::kReference, 0.0);
-  std::optional<ReferenceGeometry> reference(std::in_place, prepared, start, control_space);
-  out.quality.stage_seconds.emplace_back(to_string(PipelineStage::kReference), seconds_since(t0));
+    t0 = Clock::now();
+    reporter.report(PipelineStage::kReference, 0.0);
+    reference.emplace(prepared, start, control_space);
+    out.quality.stage_seconds.emplace_back(to_string(PipelineStage::kReference), seconds_since(t0));
 
-  t0 = Clock::now();
-  RemeshParameters rp = p.remesh;
-  if (p.hausdorff > 0.0) rp.hausdorff_tolerance = kToleranceShare * p.hausdorff * prepared.diagonal;
-  out.result = remesh(start, *reference, control_space, rp, [&](double fraction) {
-    return !progress || progress(PipelineStage::kRemesh, fraction);
-  });
+    t0 = Clock::now();
+    RemeshParameters rp = p.remesh;
+    if (p.hausdorff > 0.0) {
+      rp.hausdorff_tolerance = kToleranceShare * p.hausdorff * prepared.diagonal;
+    }
+    out.result = remesh(std::move(start), *reference, control_space, rp, [&](double fraction) {
+      return !progress || progress(PipelineStage::kRemesh, fraction);
+    });
+  }
   out.quality.stage_seconds.emplace_back(to_string(PipelineStage::kRemesh), seconds_since(t0));
   // Nothing after the remesh reads the reference: free it before the quality report builds
   // its own BVH of the input, so that the two never coexist.
@@ -193,7 +201,10 @@ RemeshOutcome remesh_with_control_space(const PreparedMesh& prepared,
     StageTimes times = std::move(out.quality.stage_seconds);
     QualityOptions quality = p.quality;  // a cancelled call stops within the sampling too
     quality.on_progress = [&](double f) { reporter.report(PipelineStage::kQuality, f); };
-    out.quality = measure_quality(out.result.mesh, start.mesh, &control_space, quality);
+    // The report compares with the triangulated input, which the remesh has edited: triangulate
+    // again (deterministic, the same mesh) rather than keep a copy through the remesh.
+    const TriangulatedMesh input = triangulate_polygons(prepared);
+    out.quality = measure_quality(out.result.mesh, input.mesh, &control_space, quality);
     count_features(prepared, out.result, out.quality);
     out.quality.stage_seconds = std::move(times);
     out.quality.stage_seconds.emplace_back(to_string(PipelineStage::kQuality), seconds_since(t0));

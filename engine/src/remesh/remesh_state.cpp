@@ -9,9 +9,9 @@
 
 namespace acsmesh::remesh_ops {
 
-RemeshState::RemeshState(TriMesh m, const ReferenceGeometry& reference, const ControlSpace& control,
-                         const RemeshParameters& params)
-    : mesh(std::move(m)),
+RemeshState::RemeshState(TriMesh& m, const ReferenceGeometry& reference,
+                         const ControlSpace& control, const RemeshParameters& params)
+    : mesh(m),
       ref(reference),
       cs(control),
       p(params),
@@ -19,7 +19,8 @@ RemeshState::RemeshState(TriMesh m, const ReferenceGeometry& reference, const Co
       feature_chord_tolerance(params.hausdorff_tolerance > 0
                                   ? params.hausdorff_tolerance
                                   : params.feature_chord_relative * reference.diagonal()),
-      triangle_normals(reference.triangle_normals()) {
+      triangle_normals(reference.triangle_normals()),
+      input_points(reference.input_points()) {
   mesh.request_vertex_status();
   mesh.request_edge_status();
   mesh.request_face_status();

@@ -34,17 +34,19 @@ struct EdgeData {
 
 class RemeshState {
  public:
-  RemeshState(TriMesh mesh, const ReferenceGeometry& reference, const ControlSpace& cs,
+  // Edits `mesh` in place: OpenMesh meshes cannot be moved (std::move copies them), and on
+  // bunny_loop2 each copy of the start mesh is ~100 MB.
+  RemeshState(TriMesh& mesh, const ReferenceGeometry& reference, const ControlSpace& cs,
               const RemeshParameters& p);
 
-  TriMesh mesh;
+  TriMesh& mesh;
   const ReferenceGeometry& ref;
   const ControlSpace& cs;
   const RemeshParameters& p;
   double cos_max_normal_angle;
   double feature_chord_tolerance;                     // absolute, see RemeshParameters
   std::span<const Eigen::Vector3d> triangle_normals;  // ref.triangle_normals(), looked up often
-  std::vector<Eigen::Vector3d> input_points;  // of the triangulated input (curve chains index it)
+  std::span<const Eigen::Vector3d> input_points;      // ref.input_points(): curve chains index it
   OpenMesh::VPropHandleT<VertexData> vdata;
   OpenMesh::EPropHandleT<EdgeData> edata;
   // When each vertex last changed and where smoothing and flips failed (change_stamps.hpp);
