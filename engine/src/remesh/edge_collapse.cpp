@@ -153,7 +153,11 @@ std::size_t collapse_short_edges(RemeshState& s) {
   auto threshold = [&](OpenMesh::EdgeHandle e) {
     return s.is_feature(e) ? s.p.collapse_length_boundary : s.p.collapse_length;
   };
+  // Reserved for every edge: on a fine start mesh most edges are short, and growing by doubling
+  // would hold the old and new buffers at once at the remesh's memory peak (bunny_loop2: 50 MB
+  // against 27 MB). Pages past the entries actually written are never touched.
   std::vector<std::pair<double, int>> queue;
+  queue.reserve(m.n_edges());
   for (auto e : m.edges()) {
     if (m.status(e).deleted()) continue;
     const double l = s.edge_length(e);
