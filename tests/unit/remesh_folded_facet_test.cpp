@@ -50,7 +50,7 @@ TEST(RemeshFoldedFacet, TheSurfaceAroundAFoldedSliverFacesTheOtherWay) {
 }
 
 TEST(RemeshFoldedFacet, OnlyTheCleanupAcceptsATriangleOverAFoldThatFollowsTheSurface) {
-  const FoldedPlate plate;
+  FoldedPlate plate;  // the state edits the start mesh in place
   ASSERT_NE(plate.fold, kNoTriangle);
   RemeshParameters params;
   remesh_ops::RemeshState s(plate.p.triangles.mesh, *plate.p.reference, *plate.p.cs, params);

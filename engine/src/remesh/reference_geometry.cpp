@@ -166,6 +166,9 @@ Eigen::Vector3d ReferenceGeometry::surrounding_normal(std::uint32_t t) const {
   }
   return sum;
 }
+std::span<const Eigen::Vector3d> ReferenceGeometry::input_points() const {
+  return d_->points;
+}
 double ReferenceGeometry::diagonal() const {
   return d_->diagonal;
 }
