@@ -78,12 +78,18 @@ bool collapse_stays_near_input(const RemeshState& s, OpenMesh::HalfedgeHandle h)
   const Eigen::Vector3d p1 = s.pos(v1);
   const VertexData& d1 = s.vd(v1);
   const bool feature_edge = s.is_feature(m.edge_handle(h));
+  // The opposite vertices of the two removed triangles are v1's neighbours already: v1 stays
+  // where it is, so edges v1-vl and v1-vr are neither new nor moved and need no guard walk.
+  OpenMesh::VertexHandle vl, vr;
+  if (!m.is_boundary(h)) vl = m.to_vertex_handle(m.next_halfedge_handle(h));
+  const auto opp = m.opposite_halfedge_handle(h);
+  if (!m.is_boundary(opp)) vr = m.to_vertex_handle(m.next_halfedge_handle(opp));
   for (auto hh : m.voh_range(v0)) {
     const auto w = m.to_vertex_handle(hh);
     if (w == v1) continue;
     const auto e = m.edge_handle(hh);
     const Eigen::Vector3d pw = s.pos(w);
-    if (!s.near_input(0.5 * (p1 + pw), d1.triangle)) return false;
+    if (w != vl && w != vr && !s.near_input(0.5 * (p1 + pw), d1.triangle)) return false;
     // v0's other curve edge becomes v1-w: it must not cut the curve.
     if (feature_edge && s.is_feature(e) &&
         !s.feature_chord_ok(s.ed(e).curve, p1, d1, pw, s.vd(w))) {
@@ -170,14 +176,15 @@ std::size_t collapse_short_edges(RemeshState& s) {
       if (std::isnan(before)) before = current_quality(s, m.halfedge_handle(e, 0));
       return before;
     };
-    // The side with the better α among those that pass every test (side 0 on a tie). The
-    // Hausdorff guard, the costly test, runs on the better side first and on the other only
-    // when the better one fails it.
+    // The side with the better α among those that pass every test (side 0 on a tie). The α
+    // is needed on both sides to rank them; the link condition and the Hausdorff guard, the
+    // costly tests, run on the better side first and on the other only when the better one
+    // fails them (every test only rejects, so the choice is the same as testing both).
     std::array<std::pair<OpenMesh::HalfedgeHandle, double>, 2> sides;
     int n_sides = 0;
     for (int side = 0; side < 2; ++side) {
       const auto h = m.halfedge_handle(e, side);
-      if (!collapse_features_allow(s, h) || !collapse_topology_allows(s, h)) continue;
+      if (!collapse_features_allow(s, h)) continue;
       const double q = collapse_shape_quality(s, h);
       if (q < 0 || (q < s.p.min_quality && q <= quality_before())) continue;
       sides[n_sides++] = {h, q};
@@ -185,7 +192,8 @@ std::size_t collapse_short_edges(RemeshState& s) {
     if (n_sides == 2 && sides[1].second > sides[0].second) std::swap(sides[0], sides[1]);
     OpenMesh::HalfedgeHandle chosen;
     for (int i = 0; i < n_sides && !chosen.is_valid(); ++i) {
-      if (collapse_stays_near_input(s, sides[i].first)) chosen = sides[i].first;
+      const auto h = sides[i].first;
+      if (collapse_topology_allows(s, h) && collapse_stays_near_input(s, h)) chosen = h;
     }
     if (!chosen.is_valid()) continue;
     collapse_edge(s, chosen);
