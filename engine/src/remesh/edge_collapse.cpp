@@ -50,15 +50,17 @@ double collapse_shape_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h,
     if (RemeshState::metric_length(d1.tinv, s.vd(w).tinv, p1, s.pos(w)) > limit) return -1.0;
   }
   double worst = 2.0;
-  for (auto f : m.vf_range(v0)) {
-    std::array<OpenMesh::VertexHandle, 3> vs;
-    int k = 0;
-    bool has_v1 = false;
-    for (auto v : m.fv_range(f)) {
-      vs[k++] = v;
-      has_v1 |= v == v1;
-    }
-    if (has_v1) continue;  // removed by the collapse
+  // v0's faces through its outgoing halfedges, without the face circulators (a third of this
+  // function on bunny_loop2). The corners go in fv_range's order, from the face's own halfedge,
+  // so that the α sums round as before.
+  for (auto hh : m.voh_range(v0)) {
+    if (m.is_boundary(hh)) continue;
+    const auto f0 = m.halfedge_handle(m.face_handle(hh));
+    const auto f1 = m.next_halfedge_handle(f0);
+    const std::array<OpenMesh::VertexHandle, 3> vs = {
+        m.to_vertex_handle(f0), m.to_vertex_handle(f1),
+        m.to_vertex_handle(m.next_halfedge_handle(f1))};
+    if (vs[0] == v1 || vs[1] == v1 || vs[2] == v1) continue;  // removed by the collapse
     std::array<Eigen::Vector3d, 3> ps;
     std::array<const VertexData*, 3> ds;
     for (int i = 0; i < 3; ++i) {
