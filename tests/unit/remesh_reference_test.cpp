@@ -46,6 +46,33 @@ TEST(RemeshReference, SphereProjectionsLandNearTheSphere) {
   EXPECT_LT(worst_patch, worst_triangles);
 }
 
+TEST(RemeshReference, NeighbouringPolygonsShareAPatch) {
+  auto p = testing::uniform_pipeline(testing::icosphere(1.0, 4), 0.1);
+  const ReferenceGeometry& ref = *p.reference;
+  const std::size_t polygons = p.prepared.mesh.n_faces();
+  // A seed claims at most its three edge neighbours, and the greedy order leaves some alone.
+  EXPECT_GE(ref.stats().patches, polygons / 4);
+  EXPECT_LT(ref.stats().patches, polygons / 2);
+  EXPECT_GT(ref.stats().patches_fitted, ref.stats().patches * 9 / 10);
+}
+
+TEST(RemeshReference, NoPatchSpansASharpEdge) {
+  // The cube's six faces meet only across sharp edges: six patches, each as flat as its face.
+  auto p = testing::uniform_pipeline(testing::make_cube(), 0.2);
+  const ReferenceGeometry& ref = *p.reference;
+  EXPECT_EQ(ref.stats().patches, 6u);
+  for (int axis = 0; axis < 3; ++axis) {
+    for (double side : {0.0, 1.0}) {
+      Eigen::Vector3d q(0.52, 0.47, 0.51);
+      q[axis] = side + (side > 0 ? 0.01 : -0.01);
+      const SurfaceProjection s = ref.project_to_surface(q);
+      ASSERT_NE(s.triangle, kNoTriangle);
+      EXPECT_NEAR(s.point[axis], side, 1e-9);
+      EXPECT_NEAR(std::abs(s.normal[axis]), 1.0, 1e-9);
+    }
+  }
+}
+
 TEST(RemeshReference, LocalSearchFromAHintMatchesTheGlobalSearch) {
   auto p = testing::uniform_pipeline(testing::icosphere(1.0, 3, 0.2), 0.1);
   const ReferenceGeometry& ref = *p.reference;

@@ -1,9 +1,10 @@
 #pragma once
 // ReferenceGeometry: the local reference surfaces and curves of a prepared input (paper §2
-// step 3). Every input polygon owns a patch: one quadric fitted over the polygon's face
-// neighbourhood (never across features) that approximates it within a tolerance measured in
-// the control-space metric. Feature curves are the chains of boundary/sharp input edges between
-// corners (closed loops allowed), each evaluated by local quadratic fits along the chain.
+// step 3). Polygons are grouped into patches: a seed polygon and its neighbours across
+// non-feature edges share one quadric fitted over the seed's face neighbourhood (never across
+// features) that approximates it within a tolerance measured in the control-space metric.
+// Feature curves are the chains of boundary/sharp input edges between corners (closed loops
+// allowed), each evaluated by local quadratic fits along the chain.
 // Remeshing places every new or moved vertex with these projections (docs/remeshing.md).
 
 #include <cstdint>
@@ -65,7 +66,8 @@ struct ReferenceStats {
 
 class ReferenceGeometry {
  public:
-  // Builds patches (one per input polygon, fitted in parallel) and feature curves.
+  // Builds patches (a seed polygon and its neighbours each, fitted in parallel) and feature
+  // curves.
   ReferenceGeometry(const PreparedMesh& prepared, const TriangulatedMesh& triangles,
                     const ControlSpace& cs, const ReferenceOptions& options = {});
   ~ReferenceGeometry();

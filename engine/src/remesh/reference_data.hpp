@@ -17,7 +17,8 @@ class TriangleBvh;
 
 namespace remesh_ops {
 
-// One per input polygon (1.1 M on bunny_loop2), so kept small: fit.ok() says whether it holds.
+// One per group of input polygons (0.49 M on bunny_loop2), so kept small: fit.ok() says
+// whether it holds.
 struct Patch {
   QuadricFit fit;
   double tolerance = 0.0;  // model units: max distance of the quadric from the input triangles
@@ -42,7 +43,7 @@ struct ReferenceGeometry::Data {
   std::vector<std::array<std::uint32_t, 3>> triangles;
   std::vector<Eigen::Vector3d> triangle_normals;
   std::vector<std::uint32_t> vertex_triangle_start, vertex_triangles;  // CSR vertex -> triangles
-  std::vector<std::uint32_t> triangle_patch;                           // input polygon of each
+  std::vector<std::uint32_t> triangle_patch;                           // patch of each
   std::vector<remesh_ops::Patch> patches;
   std::unique_ptr<TriangleBvh> bvh;  // global closest-point search
   // Curves.

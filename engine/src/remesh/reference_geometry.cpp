@@ -1,5 +1,6 @@
-// ReferenceGeometry construction: the input triangles with their adjacency, one quadric patch
-// per input polygon (fitted in parallel, written by index) and the feature curves.
+// ReferenceGeometry construction: the input triangles with their adjacency, quadric patches
+// each serving a polygon and its neighbours (fitted in parallel, written by index) and the
+// feature curves.
 
 #include "acsmesh/reference_geometry.hpp"
 
@@ -7,6 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include <chrono>
+#include <limits>
 #include <stdexcept>
 
 #include "acsmesh/control_space.hpp"
@@ -24,12 +26,14 @@ ReferenceGeometry::Data::~Data() = default;
 namespace {
 
 // Fits the patch of polygon f: a quadric over its neighbourhood within the tolerance, with
-// fewer rings when the wider neighbourhood is not one quadric.
+// fewer rings when the wider neighbourhood is not one quadric. `layers` receives the rings used
+// by the accepted fit (0 when none fitted).
 remesh_ops::Patch fit_patch(const PreparedMesh& prepared, const ControlSpace& cs,
                             const ReferenceOptions& o, double max_deviation,
                             NeighbourhoodGatherer& gatherer, FaceNeighbourhood& nb,
-                            OpenMesh::FaceHandle f) {
+                            OpenMesh::FaceHandle f, int& layers_fitted) {
   remesh_ops::Patch patch;
+  layers_fitted = 0;
   const Eigen::Vector3d normal = to_eigen(prepared.mesh.normal(f));
   for (int layers = std::max(1, o.patch_layers); layers >= 1; --layers) {
     NeighbourhoodOptions no;
@@ -45,9 +49,36 @@ remesh_ops::Patch fit_patch(const PreparedMesh& prepared, const ControlSpace& cs
     tol = std::min(tol, max_deviation);
     patch.fit = QuadricFit::fit(nb.points, nb.centre, normal, tol);
     patch.tolerance = tol;
-    if (patch.fit.ok()) return patch;
+    if (patch.fit.ok()) {
+      layers_fitted = nb.layers_used;
+      return patch;
+    }
   }
   return patch;
+}
+
+constexpr std::uint32_t kNoPatch = std::numeric_limits<std::uint32_t>::max();
+
+// Groups the polygons around seeds, in index order: a seed claims its unclaimed neighbours
+// across non-feature edges. Those lie in the first ring of the seed's fit, well inside the
+// points the quadric was fitted to, so one quadric serves them all (less than half as many
+// fits and patches as polygons). Returns the patch of each polygon and fills the seeds.
+std::vector<std::uint32_t> group_polygons(const PreparedMesh& prepared,
+                                          std::vector<std::uint32_t>& seeds) {
+  const PolyMesh& mesh = prepared.mesh;
+  std::vector<std::uint32_t> patch_of(mesh.n_faces(), kNoPatch);
+  for (auto f : mesh.faces()) {
+    if (patch_of[f.idx()] != kNoPatch) continue;
+    const auto id = static_cast<std::uint32_t>(seeds.size());
+    seeds.push_back(static_cast<std::uint32_t>(f.idx()));
+    patch_of[f.idx()] = id;
+    for (auto h : mesh.fh_range(f)) {
+      if (prepared.is_feature_edge(mesh.edge_handle(h))) continue;
+      const OpenMesh::FaceHandle g = mesh.opposite_face_handle(h);
+      if (g.is_valid() && patch_of[g.idx()] == kNoPatch) patch_of[g.idx()] = id;
+    }
+  }
+  return patch_of;
 }
 
 }  // namespace
@@ -105,21 +136,47 @@ ReferenceGeometry::ReferenceGeometry(const PreparedMesh& prepared,
   for (std::uint32_t p : d.triangle_patch) {
     if (p >= nf) throw std::invalid_argument("ReferenceGeometry: face_polygon out of range");
   }
-  d.patches.resize(nf);
+  // Seeds first; a claimed polygon whose seed has no fit over the full rings (a fallback to
+  // fewer rings leaves it on the edge of the fitted points, or outside) gets its own fit.
+  std::vector<std::uint32_t> seeds;
+  std::vector<std::uint32_t> polygon_patch = group_polygons(prepared, seeds);
   struct Worker {
     explicit Worker(const PreparedMesh& pm) : gatherer(pm) {}
     NeighbourhoodGatherer gatherer;
     FaceNeighbourhood nb;
   };
   tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(prepared); });
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, 64), [&](const auto& range) {
-    Worker& w = workers.local();
-    for (std::size_t f = range.begin(); f < range.end(); ++f) {
-      d.patches[f] = fit_patch(prepared, cs, options, d.max_deviation, w.gatherer, w.nb,
-                               OpenMesh::FaceHandle(static_cast<int>(f)));
+  auto fit_all = [&](std::size_t first_patch, std::vector<int>& layers) {
+    layers.assign(seeds.size() - first_patch, 0);
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(first_patch, seeds.size(), 64), [&](const auto& range) {
+          Worker& w = workers.local();
+          for (std::size_t k = range.begin(); k < range.end(); ++k) {
+            d.patches[k] = fit_patch(prepared, cs, options, d.max_deviation, w.gatherer, w.nb,
+                                     OpenMesh::FaceHandle(static_cast<int>(seeds[k])),
+                                     layers[k - first_patch]);
+          }
+        });
+  };
+  std::vector<int> seed_layers;
+  d.patches.resize(seeds.size());
+  fit_all(0, seed_layers);
+  const std::size_t grouped = seeds.size();
+  const int full_rings = std::max(1, options.patch_layers);
+  for (std::uint32_t f = 0; f < nf; ++f) {
+    const std::uint32_t id = polygon_patch[f];
+    if (id < grouped && seeds[id] != f && seed_layers[id] < full_rings) {
+      polygon_patch[f] = static_cast<std::uint32_t>(seeds.size());
+      seeds.push_back(f);
     }
-  });
-  d.stats.patches = nf;
+  }
+  if (seeds.size() > grouped) {
+    std::vector<int> own_layers;
+    d.patches.resize(seeds.size());
+    fit_all(grouped, own_layers);
+  }
+  for (std::uint32_t& p : d.triangle_patch) p = polygon_patch[p];
+  d.stats.patches = d.patches.size();
   for (const auto& p : d.patches) d.stats.patches_fitted += p.fit.ok() ? 1 : 0;
 
   d.build_curves(tm, triangles.edge_flags, triangles.vertex_flags);

@@ -1,4 +1,4 @@
-// Reference surfaces: a quadric patch per input polygon and projections onto the patches with
+// Reference surfaces: quadric patches over groups of input polygons and projections onto the patches with
 // a fallback to the nearest point of the input triangles.
 
 #include <algorithm>
