@@ -3,6 +3,9 @@
 #include <tbb/global_control.h>
 
 #include <chrono>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <cmath>
 #include <optional>
 #include <set>
@@ -15,6 +18,15 @@
 namespace acsmesh {
 
 namespace {
+
+// Hands the whole free pages of the heap back to the system. The stages before the remesh free
+// large temporaries (the polygon soup, the metric sources, the octree's build lists) in pieces
+// that glibc keeps resident; on bunny_loop2 that is ~90 MB under the remesh's peak.
+void release_free_heap_pages() {
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
+}
 
 using Clock = std::chrono::steady_clock;
 using StageTimes = std::vector<std::pair<std::string, double>>;
@@ -168,6 +180,7 @@ RemeshOutcome remesh_with_control_space(const PreparedMesh& prepared,
   RemeshOutcome out;
   auto t0 = Clock::now();
   reporter.report(PipelineStage::kTriangulate, 0.0);
+  release_free_heap_pages();
   std::optional<ReferenceGeometry> reference;
   {
     // Scoped: the remesh edits the start mesh itself, and the mesh it leaves is dropped here.
@@ -180,6 +193,7 @@ RemeshOutcome remesh_with_control_space(const PreparedMesh& prepared,
     reporter.report(PipelineStage::kReference, 0.0);
     reference.emplace(prepared, start, control_space);
     out.quality.stage_seconds.emplace_back(to_string(PipelineStage::kReference), seconds_since(t0));
+    release_free_heap_pages();
 
     t0 = Clock::now();
     RemeshParameters rp = p.remesh;
