@@ -106,6 +106,8 @@ class ReferenceGeometry {
   // the surface around t faces. A folded sliver (t turned against all its neighbours) faces
   // against it.
   Eigen::Vector3d surrounding_normal(std::uint32_t t) const;
+  // The same with area weights (the quality report's sum of its corners' area-weighted normals).
+  Eigen::Vector3d surrounding_area_normal(std::uint32_t t) const;
   // Points of the triangulated input, indexed by its vertex indices.
   std::span<const Eigen::Vector3d> input_points() const;
   double diagonal() const;

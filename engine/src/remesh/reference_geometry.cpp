@@ -166,6 +166,17 @@ Eigen::Vector3d ReferenceGeometry::surrounding_normal(std::uint32_t t) const {
   }
   return sum;
 }
+Eigen::Vector3d ReferenceGeometry::surrounding_area_normal(std::uint32_t t) const {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::uint32_t v : d_->triangles.at(t)) {
+    for (std::uint32_t k = d_->vertex_triangle_start[v]; k < d_->vertex_triangle_start[v + 1];
+         ++k) {
+      const auto& u = d_->triangles[d_->vertex_triangles[k]];
+      sum += (d_->points[u[1]] - d_->points[u[0]]).cross(d_->points[u[2]] - d_->points[u[0]]);
+    }
+  }
+  return sum;
+}
 std::span<const Eigen::Vector3d> ReferenceGeometry::input_points() const {
   return d_->points;
 }

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "acsmesh/input_error.hpp"
 #include "acsmesh/polygon_triangulation.hpp"
@@ -53,8 +54,96 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// The area-weighted mean normal of the start mesh's triangles reached from `seed` (one of v's
+// faces) across non-feature edges that have a corner within `radius` of v: the surface of one
+// sector between v's feature edges as far as the remesh's triangles at v will reach. `mark`
+// holds per face the key of the last search that visited it (distinct for every search).
+Eigen::Vector3d sector_normal(const remesh_ops::RemeshState& s, OpenMesh::VertexHandle v,
+                              OpenMesh::FaceHandle seed, double radius, int key,
+                              OpenMesh::EdgeHandle barrier, std::vector<int>& mark,
+                              std::vector<OpenMesh::FaceHandle>& queue) {
+  constexpr std::size_t kMaxFaces = 256;  // bounds the search on start meshes finer than that
+  const TriMesh& m = s.mesh;
+  const Eigen::Vector3d p = s.pos(v);
+  const double r2 = radius * radius;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  queue.assign(1, seed);
+  mark[seed.idx()] = key;
+  for (std::size_t i = 0; i < queue.size() && i < kMaxFaces; ++i) {
+    const OpenMesh::FaceHandle f = queue[i];
+    auto it = m.cfv_iter(f);
+    const Eigen::Vector3d a = s.pos(*it), b = s.pos(*++it), c = s.pos(*++it);
+    sum += (b - a).cross(c - a);
+    for (auto h : m.fh_range(f)) {
+      if (s.ed(m.edge_handle(h)).flags != 0 || m.edge_handle(h) == barrier) continue;
+      const auto o = m.opposite_face_handle(h);
+      if (!o.is_valid() || mark[o.idx()] == key) continue;
+      bool near = false;
+      for (auto w : m.fv_range(o)) near |= (s.pos(w) - p).squaredNorm() <= r2;
+      if (!near) continue;
+      mark[o.idx()] = key;
+      queue.push_back(o);
+    }
+  }
+  return sum;
+}
+
+// The reference normal of an interior feature vertex (a crease or corner vertex, no boundary
+// edge): the sum of the unit normals of the sectors its feature edges cut its fan into, each
+// the surface within the shortest metric unit around v (sector_normal). Neither sector may
+// dominate: the area-weighted mean leans to the side with the larger triangles, and on a
+// crease sharper than 90° the other side's triangles then face away from it. Nor may the
+// triangle next to the curve stand for a sector: a sliver bevel 1e-4 wide along a crease
+// (camelhead's mouth) turns 60° from the sheet beyond it, which the remesh's triangles at v
+// follow. False (normal unchanged) for fewer than two sectors or a boundary edge.
+bool feature_vertex_normal(const remesh_ops::RemeshState& s, OpenMesh::VertexHandle v,
+                           int& next_key, std::vector<int>& mark,
+                           std::vector<OpenMesh::FaceHandle>& queue, Eigen::Vector3d& normal) {
+  const TriMesh& m = s.mesh;
+  if (m.is_boundary(v)) return false;
+  const double radius = 1.0 / s.vd(v).tinv.norm();  // Frobenius norm: at most the shortest unit
+  std::vector<OpenMesh::HalfedgeHandle> cuts;       // one per sector: face(h) is its first face
+  for (auto h : m.voh_range(v)) {
+    if (s.ed(m.edge_handle(h)).flags != 0) cuts.push_back(h);
+  }
+  // A chain end: the crease may go on where preprocessing found no sharp edge (camelhead's
+  // neck corners, where a parallel chain was dropped), so the fan is cut also at the edge that
+  // continues the chain, when one turns from it by less than 60°. On a crease that fades out
+  // the two sides agree and the sum is the mean.
+  OpenMesh::EdgeHandle barrier;
+  if (cuts.size() == 1) {
+    const Eigen::Vector3d p = s.pos(v);
+    const Eigen::Vector3d along = (p - s.pos(m.to_vertex_handle(cuts[0]))).normalized();
+    double best = std::cos(60.0 * M_PI / 180.0);
+    OpenMesh::HalfedgeHandle next;
+    for (auto h : m.voh_range(v)) {
+      const double c = (s.pos(m.to_vertex_handle(h)) - p).normalized().dot(along);
+      if (h != cuts[0] && c > best) {
+        best = c;
+        next = h;
+      }
+    }
+    if (!next.is_valid()) return false;
+    barrier = m.edge_handle(next);
+    cuts.push_back(next);
+  }
+  if (cuts.size() < 2) return false;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (auto h : cuts) {
+    // face(h) lies after edge(h) in the ring: one seed per sector.
+    const Eigen::Vector3d n =
+        sector_normal(s, v, m.face_handle(h), radius, next_key++, barrier, mark, queue);
+    if (!(n.norm() > 0)) return false;
+    sum += n.normalized();
+  }
+  if (!(sum.norm() > 1e-6)) return false;
+  normal = sum.normalized();
+  return true;
+}
+
 // Per-vertex and per-edge data of the start mesh: metric, reference normal (area-weighted
-// mean of the incident input triangles), input triangle, curve and corner.
+// mean of the incident input triangles; the sectors' sum at a feature vertex), input triangle,
+// curve and corner.
 void initialise(remesh_ops::RemeshState& s, const TriangulatedMesh& start) {
   TriMesh& m = s.mesh;
   for (auto e : m.edges()) {
@@ -63,6 +152,9 @@ void initialise(remesh_ops::RemeshState& s, const TriangulatedMesh& start) {
     d.curve = d.flags != 0 ? s.ref.curve_of_input_edge(e) : kNoCurve;
     if (d.curve == kNoCurve) d.flags = 0;  // a feature edge must belong to a curve
   }
+  std::vector<int> mark(m.n_faces(), -1);
+  std::vector<OpenMesh::FaceHandle> queue;
+  int next_key = 0;
   for (auto v : m.vertices()) {
     remesh_ops::VertexData& d = s.vd(v);
     const Eigen::Vector3d p = s.pos(v);
@@ -80,14 +172,11 @@ void initialise(remesh_ops::RemeshState& s, const TriangulatedMesh& start) {
     if (d.curve != kNoCurve) {
       const CurveProjection c = s.ref.project_to_curve(d.curve, p);
       d.segment = c.segment;
-      // On a crease, the bisector of the two sides' normals: the area-weighted mean leans to
-      // the side with the larger triangles, and on a crease sharper than 90° the other side's
-      // triangles would then face away from it.
-      if (c.triangle != kNoTriangle && c.other_triangle != kNoTriangle) {
-        const Eigen::Vector3d b =
-            s.triangle_normals[c.triangle] + s.triangle_normals[c.other_triangle];
-        if (b.norm() > 1e-6) d.normal = b.normalized();
-      }
+    }
+    // Crease and corner vertices: the sectors' normals, not the mean (feature_vertex_normal).
+    if (d.corner || d.curve != kNoCurve) {
+      Eigen::Vector3d fn;
+      if (feature_vertex_normal(s, v, next_key, mark, queue, fn)) d.normal = fn;
     }
     // A feature vertex the curves do not know (should not happen) is held fixed.
     bool on_feature = false;

@@ -91,6 +91,17 @@ bool RemeshState::triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b
       return false;
     }
   }
+  // A triangle at a feature vertex may cut across a thin wedge of the input (a lip whose sheets
+  // meet at a sharp angle): it must not face against the input facet nearest its centroid and
+  // the surface around that facet, as the quality report counts inversion (docs/quality.md).
+  if (da.corner || da.curve != kNoCurve || db.corner || db.curve != kNoCurve || dc.corner ||
+      dc.curve != kNoCurve) {
+    const SurfaceProjection sp = ref.closest_on_input((a + b + c) / 3.0);
+    if (sp.triangle < triangle_normals.size() && n.dot(triangle_normals[sp.triangle]) < 0 &&
+        n.dot(ref.surrounding_area_normal(sp.triangle)) < 0) {
+      return false;
+    }
+  }
   quality = alpha(a, b, c, (da.tinv + db.tinv + dc.tinv) / 3.0, rn);
   return quality > 0;
 }
