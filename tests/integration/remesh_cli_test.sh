@@ -53,7 +53,7 @@ remesh_and_check fandisk_iso "$data/fandisk.off" 1 1 "" --max-anisotropy 1
 remesh_and_check t1 "$tmp/t1.obj" 1 0 ""
 remesh_and_check t1_iso "$tmp/t1.obj" 1 1 "" --max-anisotropy 1
 remesh_and_check camelhead "$data/camelhead.off" 0 0 ""
-remesh_and_check camelhead_iso "$data/camelhead.off" 0 1 "alpha" --max-anisotropy 1
+remesh_and_check camelhead_iso "$data/camelhead.off" 0 1 "" --max-anisotropy 1
 if [ -f "$shared/bunny.off" ]; then
   remesh_and_check bunny "$shared/bunny.off" 1 0 ""
   remesh_and_check bunny_iso "$shared/bunny.off" 1 1 "" --max-anisotropy 1
