@@ -38,6 +38,30 @@ bool place_split_vertex(const RemeshState& s, OpenMesh::EdgeHandle e, Eigen::Vec
   return q.allFinite();
 }
 
+bool split_keeps_validity(const RemeshState& s, OpenMesh::EdgeHandle e, const Eigen::Vector3d& q,
+                          const VertexData& dq, double* worst_alpha) {
+  const TriMesh& m = s.mesh;
+  if (worst_alpha) *worst_alpha = 2.0;
+  // The triangles the split makes must stay valid against the reference and near the input.
+  bool ok = s.near_input(q, dq.triangle);
+  for (int side = 0; side < 2 && ok; ++side) {
+    const auto h = m.halfedge_handle(e, side);
+    if (m.is_boundary(h)) continue;
+    const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
+    const auto c = m.to_vertex_handle(m.next_halfedge_handle(h));
+    double qa, qb;
+    ok = s.triangle_ok(s.pos(a), q, s.pos(c), s.vd(a), dq, s.vd(c), qa) &&
+         s.triangle_ok(q, s.pos(b), s.pos(c), dq, s.vd(b), s.vd(c), qb) &&
+         s.near_input(0.5 * (q + s.pos(c)), dq.triangle);
+    if (ok && worst_alpha) *worst_alpha = std::min({*worst_alpha, qa, qb});
+    // A split may not create a sliver worse than both the floor and the face it splits.
+    if (ok && std::min(qa, qb) < s.p.min_quality) {
+      ok = std::min(qa, qb) >= s.face_alpha(m.face_handle(h));
+    }
+  }
+  return ok;
+}
+
 void split_edge(RemeshState& s, OpenMesh::EdgeHandle e, const Eigen::Vector3d& q,
                 const VertexData& dq) {
   TriMesh& m = s.mesh;
@@ -84,23 +108,7 @@ std::size_t split_long_edges(RemeshState& s) {
     Eigen::Vector3d q;
     VertexData dq;
     if (!place_split_vertex(s, e, q, dq)) continue;
-    // The triangles the split makes must stay valid against the reference and near the input.
-    bool ok = s.near_input(q, dq.triangle);
-    for (int side = 0; side < 2 && ok; ++side) {
-      const auto h = m.halfedge_handle(e, side);
-      if (m.is_boundary(h)) continue;
-      const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
-      const auto c = m.to_vertex_handle(m.next_halfedge_handle(h));
-      double qa, qb;
-      ok = s.triangle_ok(s.pos(a), q, s.pos(c), s.vd(a), dq, s.vd(c), qa) &&
-           s.triangle_ok(q, s.pos(b), s.pos(c), dq, s.vd(b), s.vd(c), qb) &&
-           s.near_input(0.5 * (q + s.pos(c)), dq.triangle);
-      // A split may not create a sliver worse than both the floor and the face it splits.
-      if (ok && std::min(qa, qb) < s.p.min_quality) {
-        ok = std::min(qa, qb) >= s.face_alpha(m.face_handle(h));
-      }
-    }
-    if (!ok) continue;
+    if (!split_keeps_validity(s, e, q, dq)) continue;
     split_edge(s, e, q, dq);
     ++splits;
   }

@@ -25,7 +25,7 @@ namespace acsmesh::remesh_ops {
 
 namespace {
 
-constexpr double kTarget = 0.25;  // above the 0.2 aim: the report measures α a little differently
+constexpr double kTarget = kCleanupTarget;
 constexpr double kLongerEdge = 2.0;  // a cleanup collapse may leave edges up to this × split length
 constexpr double kMinGain = 1e-4;    // α must rise by this much (no cycling on ties)
 constexpr int kMaxRounds = 8;

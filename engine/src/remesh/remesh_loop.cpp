@@ -155,8 +155,13 @@ RemeshResult remesh(TriangulatedMesh&& start, const ReferenceGeometry& reference
     if (convergence.done_after(splits + collapses, s.mesh.n_edges())) break;
   }
 
-  // The few triangles the loop's rules leave far below the α aim (docs/remeshing.md).
+  // Input bumps and rims the output passes farther than the tolerance are split towards, the
+  // few triangles the loop's rules leave far below the α aim are cleaned, and the refinement
+  // runs again for what the cleanup's collapses and moves undid (they are guarded from the
+  // output's side only), now keeping the cleanup's α target (docs/remeshing.md).
+  remesh_ops::refine_far_input(s, 0.0);
   remesh_ops::clean_low_quality(s);
+  remesh_ops::refine_far_input(s, remesh_ops::kCleanupTarget);
 
   RemeshResult r;
   s.compact();

@@ -129,6 +129,13 @@ std::size_t smooth_vertices(RemeshState& s);
 // After the loop: triangles below the α aim are flipped, collapsed or have a vertex moved,
 // worst first, when the worst α around them rises (low_quality_cleanup.cpp).
 std::size_t clean_low_quality(RemeshState& s);
+// The α the cleanup lifts triangles to: above the 0.2 aim, since the quality report measures α
+// a little differently (metric at the centroid).
+inline constexpr double kCleanupTarget = 0.25;
+// With a Hausdorff tolerance, after the loop: splits output edges next to input vertices that
+// lie farther than the tolerance from the output, making no triangle under min_alpha
+// (far_input_refinement.cpp).
+std::size_t refine_far_input(RemeshState& s, double min_alpha);
 
 // Where v lands when moved towards `target`: projected onto its curve, or within its tangent
 // plane and then onto the surface, with the vertex data there; false when the result is not
@@ -140,6 +147,11 @@ bool place_moved_vertex(const RemeshState& s, OpenMesh::VertexHandle v,
 // Places the new vertex of edge e: on the edge's curve for a feature edge, else on the surface.
 bool place_split_vertex(const RemeshState& s, OpenMesh::EdgeHandle e, Eigen::Vector3d& q,
                         VertexData& d);
+// Whether splitting e at q keeps the triangles it makes valid against the reference, near the
+// input and no sliver worse than both the quality floor and the face they split; the worst α
+// of those triangles goes to worst_alpha when given.
+bool split_keeps_validity(const RemeshState& s, OpenMesh::EdgeHandle e, const Eigen::Vector3d& q,
+                          const VertexData& dq, double* worst_alpha = nullptr);
 // Splits e at q, the two halves keeping e's feature data.
 void split_edge(RemeshState& s, OpenMesh::EdgeHandle e, const Eigen::Vector3d& q,
                 const VertexData& dq);

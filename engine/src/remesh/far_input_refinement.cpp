@@ -1,0 +1,135 @@
+// Far-input refinement, run after the loop when a Hausdorff tolerance is set. The loop's guard
+// keeps the output near the input (its vertices and edge midpoints), not the input near the
+// output: a bump or a thin rim of the input between output vertices can stay farther than the
+// tolerance (bunny at `--hausdorff 1e-3` was 0.143 % D from its output for a 0.1 % request).
+// Each round measures every input vertex against the output triangles and, farthest first,
+// splits the edge of the output triangle nearest to it that passes closest to it, or the next
+// one: the first whose split passes the loop's split tests and makes no triangle under
+// min_alpha. The new vertex is the edge's midpoint on the reference, as in the loop (placing it
+// at the input vertex itself did worse on bunny: 0.126 % D against 0.099 %). A face is split
+// once a round; rounds repeat while a split was made, at most kRounds times. Sequential in
+// that order, so the result does not depend on threads (distances are measured in parallel).
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "acsmesh/triangle_bvh.hpp"
+#include "remesh/remesh_state.hpp"
+
+namespace acsmesh::remesh_ops {
+
+namespace {
+
+constexpr int kRounds = 4;
+
+double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                        const Eigen::Vector3d& b) {
+  const Eigen::Vector3d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+struct FarPoint {
+  double distance;
+  std::uint32_t input_vertex;
+  std::uint32_t face;  // nearest output face
+};
+
+// Input vertices farther than the tolerance from the output, farthest first.
+std::vector<FarPoint> far_input_vertices(const RemeshState& s, double tolerance) {
+  const TriangleBvh bvh(s.mesh);
+  const auto points = s.ref.input_points();
+  std::vector<FarPoint> hit(points.size(), FarPoint{0.0, 0, 0});
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1024),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                        SurfacePoint sp;
+                        // Only points beyond the tolerance matter: search outside it alone.
+                        if (bvh.closest_point_within(points[i], tolerance * tolerance, sp)) {
+                          continue;
+                        }
+                        const SurfacePoint far = bvh.closest_point(points[i]);
+                        hit[i] =
+                            FarPoint{std::sqrt(far.squared_distance), static_cast<std::uint32_t>(i),
+                                     bvh.source_face(far.triangle)};
+                      }
+                    });
+  std::vector<FarPoint> far;
+  for (const FarPoint& f : hit) {
+    if (f.distance > tolerance) far.push_back(f);
+  }
+  std::sort(far.begin(), far.end(), [](const FarPoint& x, const FarPoint& y) {
+    return x.distance != y.distance ? x.distance > y.distance : x.input_vertex < y.input_vertex;
+  });
+  return far;
+}
+
+}  // namespace
+
+std::size_t refine_far_input(RemeshState& s, double min_alpha) {
+  const double tolerance = s.p.hausdorff_tolerance;
+  if (!(tolerance > 0)) return 0;
+  TriMesh& m = s.mesh;
+  std::size_t splits = 0;
+  for (int round = 0; round < kRounds; ++round) {
+    s.compact();  // the BVH indexes faces by handle: no deleted ones
+    const std::vector<FarPoint> far = far_input_vertices(s, tolerance);
+    if (far.empty()) break;
+    if (s.p.max_vertices > 0 && m.n_vertices() + far.size() > s.p.max_vertices) break;
+    std::vector<char> touched(m.n_faces(), 0);
+    std::size_t round_splits = 0;
+    for (const FarPoint& f : far) {
+      const OpenMesh::FaceHandle face(static_cast<int>(f.face));
+      if (touched[f.face]) continue;
+      const Eigen::Vector3d& p = s.ref.input_points()[f.input_vertex];
+      std::array<std::pair<double, OpenMesh::EdgeHandle>, 3> edges;
+      int k = 0;
+      for (auto h : m.fh_range(face)) {
+        const double d =
+            segment_distance(p, s.pos(m.from_vertex_handle(h)), s.pos(m.to_vertex_handle(h)));
+        edges[k++] = {d, m.edge_handle(h)};
+      }
+      std::sort(edges.begin(), edges.end(), [](const auto& x, const auto& y) {
+        return x.first != y.first ? x.first < y.first : x.second.idx() < y.second.idx();
+      });
+      for (const auto& [distance, e] : edges) {
+        // Its other face is split too: it must not have been split already this round.
+        bool free = true;
+        for (int side = 0; side < 2; ++side) {
+          const auto g = m.face_handle(m.halfedge_handle(e, side));
+          if (g.is_valid() &&
+              (static_cast<std::size_t>(g.idx()) >= touched.size() || touched[g.idx()])) {
+            free = false;
+          }
+        }
+        if (!free) continue;
+        Eigen::Vector3d q;
+        VertexData dq;
+        double worst = 0.0;
+        if (!place_split_vertex(s, e, q, dq) || !split_keeps_validity(s, e, q, dq, &worst) ||
+            worst < min_alpha) {
+          continue;
+        }
+        for (int side = 0; side < 2; ++side) {
+          const auto g = m.face_handle(m.halfedge_handle(e, side));
+          if (g.is_valid()) touched[g.idx()] = 1;
+        }
+        split_edge(s, e, q, dq);
+        ++round_splits;
+        break;
+      }
+    }
+    splits += round_splits;
+    if (round_splits == 0) break;
+  }
+  return splits;
+}
+
+}  // namespace acsmesh::remesh_ops

@@ -1,0 +1,49 @@
+// Far-input refinement: with a Hausdorff tolerance, input vertices the loop's output passes
+// farther than the tolerance (a bump on a plate that the collapses flatten) are brought
+// back within it by splitting the output edges beside them.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "acsmesh/triangle_bvh.hpp"
+#include "remesh_test_support.hpp"
+
+namespace acsmesh {
+namespace {
+
+// A 1 × 1 plate of 40 × 40 cells with a smooth bump `height` high and about 0.2 wide.
+PolygonSoup plate_with_a_bump(double height) {
+  constexpr int n = 40;
+  PolygonSoup soup = testing::flat_grid_plate(n, 1.0 / n);
+  for (auto& p : soup.points) {
+    const double r2 = (p.x() - 0.5) * (p.x() - 0.5) + (p.y() - 0.5) * (p.y() - 0.5);
+    p.z() = height * std::exp(-r2 / (2 * 0.05 * 0.05));
+  }
+  return soup;
+}
+
+// The largest distance of an input vertex from the output surface.
+double backward_distance(const TriMesh& out, const ReferenceGeometry& ref) {
+  const TriangleBvh bvh(out);
+  double worst = 0.0;
+  for (const Eigen::Vector3d& p : ref.input_points()) {
+    worst = std::max(worst, std::sqrt(bvh.closest_point(p).squared_distance));
+  }
+  return worst;
+}
+
+TEST(RemeshFarInput, ABumpBetweenOutputVerticesIsBroughtWithinTheTolerance) {
+  const double tolerance = 0.0025;
+  auto p = testing::uniform_pipeline(plate_with_a_bump(0.02), 0.3);
+  RemeshParameters params;
+  params.hausdorff_tolerance = tolerance;
+  const RemeshResult r = testing::run_remesh(p, params);
+  EXPECT_LE(backward_distance(r.mesh, *p.reference), tolerance * (1 + 1e-9));
+  EXPECT_LE(testing::max_distance_to_input(r.mesh, *p.reference), tolerance * (1 + 1e-9));
+  EXPECT_EQ(testing::boundary_loops(r.mesh), 1);
+  EXPECT_GT(testing::min_alpha(r.mesh, *p.cs, *p.reference), 0.0);
+}
+
+}  // namespace
+}  // namespace acsmesh
