@@ -91,12 +91,22 @@ bool RemeshState::triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b
       return false;
     }
   }
-  // A triangle at a feature vertex may cut across a thin wedge of the input (a lip whose sheets
-  // meet at a sharp angle): it must not face against the input facet nearest its centroid and
-  // the surface around that facet, as the quality report counts inversion (docs/quality.md).
-  if (da.corner || da.curve != kNoCurve || db.corner || db.curve != kNoCurve || dc.corner ||
-      dc.curve != kNoCurve) {
-    const SurfaceProjection sp = ref.closest_on_input((a + b + c) / 3.0);
+  // A triangle at a feature vertex, or tilted more than ~45° from a corner's reference normal,
+  // may cut across a thin wedge of the input (a lip whose sheets meet at a sharp angle): it must
+  // not face against the input facet nearest its centroid and the surface around that facet,
+  // as the quality report counts inversion (docs/quality.md). Feature triangles search globally
+  // (a local descent from their hint can settle on the wedge's other sheet); tilted ones
+  // locally from a corner's facet, since testing every triangle doubled the remesh time. The
+  // tilted case removed the one inverted triangle camelhead had at --hausdorff 2e-3 and 3e-3.
+  constexpr double kTiltedCos = 0.7;
+  const bool at_feature = da.corner || da.curve != kNoCurve || db.corner || db.curve != kNoCurve ||
+                          dc.corner || dc.curve != kNoCurve;
+  bool tilted = false;
+  for (const VertexData* d : {&da, &db, &dc}) tilted |= n.dot(d->normal) < kTiltedCos * area2;
+  if (at_feature || tilted) {
+    const Eigen::Vector3d centroid = (a + b + c) / 3.0;
+    const SurfaceProjection sp =
+        at_feature ? ref.closest_on_input(centroid) : ref.closest_on_input(centroid, da.triangle);
     if (sp.triangle < triangle_normals.size() && n.dot(triangle_normals[sp.triangle]) < 0 &&
         n.dot(ref.surrounding_area_normal(sp.triangle)) < 0) {
       return false;
