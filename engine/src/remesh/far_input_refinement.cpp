@@ -28,14 +28,6 @@ namespace {
 
 constexpr int kRounds = 4;
 
-double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                        const Eigen::Vector3d& b) {
-  const Eigen::Vector3d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).norm();
-}
-
 struct FarPoint {
   double distance;
   std::uint32_t input_vertex;
@@ -93,7 +85,7 @@ std::size_t refine_far_input(RemeshState& s, double min_alpha) {
       int k = 0;
       for (auto h : m.fh_range(face)) {
         const double d =
-            segment_distance(p, s.pos(m.from_vertex_handle(h)), s.pos(m.to_vertex_handle(h)));
+            distance_to_segment(p, s.pos(m.from_vertex_handle(h)), s.pos(m.to_vertex_handle(h)));
         edges[k++] = {d, m.edge_handle(h)};
       }
       std::sort(edges.begin(), edges.end(), [](const auto& x, const auto& y) {

@@ -26,8 +26,8 @@ ReferenceGeometry::Data::~Data() = default;
 namespace {
 
 // Fits the patch of polygon f: a quadric over its neighbourhood within the tolerance, with
-// fewer rings when the wider neighbourhood is not one quadric. `layers` receives the rings used
-// by the accepted fit (0 when none fitted).
+// fewer rings when the wider neighbourhood is not one quadric. `layers_fitted` receives the
+// rings used by the accepted fit (0 when none fitted).
 remesh_ops::Patch fit_patch(const PreparedMesh& prepared, const ControlSpace& cs,
                             const ReferenceOptions& o, double max_deviation,
                             NeighbourhoodGatherer& gatherer, FaceNeighbourhood& nb,
@@ -55,6 +55,19 @@ remesh_ops::Patch fit_patch(const PreparedMesh& prepared, const ControlSpace& cs
     }
   }
   return patch;
+}
+
+// Sum of normal_of(u) over the input triangles u at t's corners (t itself once per corner).
+// (Templated on the data type: ReferenceGeometry::Data is private to the class.)
+template <typename Data, typename NormalOf>
+Eigen::Vector3d sum_around_corners(const Data& d, std::uint32_t t, NormalOf&& normal_of) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::uint32_t v : d.triangles.at(t)) {
+    for (std::uint32_t k = d.vertex_triangle_start[v]; k < d.vertex_triangle_start[v + 1]; ++k) {
+      sum += normal_of(d.vertex_triangles[k]);
+    }
+  }
+  return sum;
 }
 
 constexpr std::uint32_t kNoPatch = std::numeric_limits<std::uint32_t>::max();
@@ -216,23 +229,14 @@ std::span<const Eigen::Vector3d> ReferenceGeometry::triangle_normals() const {
   return d_->triangle_normals;
 }
 Eigen::Vector3d ReferenceGeometry::surrounding_normal(std::uint32_t t) const {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (std::uint32_t v : d_->triangles.at(t)) {
-    for (std::uint32_t k = d_->vertex_triangle_start[v]; k < d_->vertex_triangle_start[v + 1]; ++k)
-      sum += d_->triangle_normals[d_->vertex_triangles[k]];
-  }
-  return sum;
+  return sum_around_corners(*d_, t, [&](std::uint32_t u) { return d_->triangle_normals[u]; });
 }
 Eigen::Vector3d ReferenceGeometry::surrounding_area_normal(std::uint32_t t) const {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (std::uint32_t v : d_->triangles.at(t)) {
-    for (std::uint32_t k = d_->vertex_triangle_start[v]; k < d_->vertex_triangle_start[v + 1];
-         ++k) {
-      const auto& u = d_->triangles[d_->vertex_triangles[k]];
-      sum += (d_->points[u[1]] - d_->points[u[0]]).cross(d_->points[u[2]] - d_->points[u[0]]);
-    }
-  }
-  return sum;
+  return sum_around_corners(*d_, t, [&](std::uint32_t u) {
+    const auto& c = d_->triangles[u];
+    return Eigen::Vector3d(
+        (d_->points[c[1]] - d_->points[c[0]]).cross(d_->points[c[2]] - d_->points[c[0]]));
+  });
 }
 std::span<const Eigen::Vector3d> ReferenceGeometry::input_points() const {
   return d_->points;

@@ -1,5 +1,5 @@
-// Reference surfaces: quadric patches over groups of input polygons and projections onto the patches with
-// a fallback to the nearest point of the input triangles.
+// Reference surfaces: quadric patches over groups of input polygons and projections onto the
+// patches with a fallback to the nearest point of the input triangles.
 
 #include <algorithm>
 #include <array>

@@ -123,18 +123,6 @@ double RemeshState::face_alpha(OpenMesh::FaceHandle f) const {
   return alpha(pos(a), pos(b), pos(c), (vd(a).tinv + vd(b).tinv + vd(c).tinv) / 3.0, rn);
 }
 
-namespace {
-
-double distance_to_segment(const Eigen::Vector3d& q, const Eigen::Vector3d& a,
-                           const Eigen::Vector3d& b) {
-  const Eigen::Vector3d ab = b - a;
-  const double l2 = ab.squaredNorm();
-  const double t = l2 > 0 ? std::clamp((q - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - q).norm();
-}
-
-}  // namespace
-
 bool RemeshState::feature_chord_ok(std::uint32_t curve, const Eigen::Vector3d& a,
                                    const VertexData& da, const Eigen::Vector3d& b,
                                    const VertexData& db) const {

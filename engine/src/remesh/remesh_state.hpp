@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <span>
@@ -17,6 +18,15 @@
 #include "remesh/change_stamps.hpp"
 
 namespace acsmesh::remesh_ops {
+
+// Distance from q to segment a-b (to a when the segment has no length).
+inline double distance_to_segment(const Eigen::Vector3d& q, const Eigen::Vector3d& a,
+                                  const Eigen::Vector3d& b) {
+  const Eigen::Vector3d ab = b - a;
+  const double l2 = ab.squaredNorm();
+  const double t = l2 > 0 ? std::clamp((q - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - q).norm();
+}
 
 struct VertexData {
   Eigen::Matrix3d tinv = Eigen::Matrix3d::Identity();  // T⁻¹ of the metric at the vertex
