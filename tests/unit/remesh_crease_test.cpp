@@ -65,14 +65,18 @@ PolygonSoup lens_with_a_narrow_strip() {
   return soup;
 }
 
-TEST(RemeshCrease, BothSidesOfASharpRimAreRemeshed) {
-  auto p = testing::uniform_pipeline(lens_with_a_narrow_strip(), 0.04);
-  const RemeshResult out = testing::run_remesh(p);
-  const TriMesh& m = out.mesh;
+// A closed lens remeshed on both sides of its rim: still a sphere, with the length and α aims.
+void expect_both_sides_remeshed(const testing::RemeshPipeline& p, const TriMesh& m) {
   EXPECT_EQ(testing::boundary_loops(m), 0);
   EXPECT_EQ(testing::euler_characteristic(m), 2);
   EXPECT_GE(testing::share_in_range(m, *p.cs), 0.9);
   EXPECT_GE(testing::min_alpha(m, *p.cs, *p.reference), 0.2);
+}
+
+TEST(RemeshCrease, BothSidesOfASharpRimAreRemeshed) {
+  auto p = testing::uniform_pipeline(lens_with_a_narrow_strip(), 0.04);
+  const RemeshResult out = testing::run_remesh(p);
+  expect_both_sides_remeshed(p, out.mesh);
 }
 
 // A surface of revolution about z from a profile of (r, z) points running from the top pole to
@@ -134,12 +138,8 @@ PolygonSoup lens_with_a_bevel() {
 TEST(RemeshCrease, ACreaseWithASliverBevelIsRemeshedOnBothSides) {
   auto p = testing::uniform_pipeline(lens_with_a_bevel(), 0.04);
   const RemeshResult out = testing::run_remesh(p);
-  const TriMesh& m = out.mesh;
-  EXPECT_EQ(testing::boundary_loops(m), 0);
-  EXPECT_EQ(testing::euler_characteristic(m), 2);
-  EXPECT_GE(testing::share_in_range(m, *p.cs), 0.9);
-  EXPECT_GE(testing::min_alpha(m, *p.cs, *p.reference), 0.2);
-  EXPECT_LE(testing::max_distance_to_input(m, *p.reference), 2e-3);
+  expect_both_sides_remeshed(p, out.mesh);
+  EXPECT_LE(testing::max_distance_to_input(out.mesh, *p.reference), 2e-3);
 }
 
 }  // namespace
