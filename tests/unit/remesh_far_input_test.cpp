@@ -1,6 +1,7 @@
 // Far-input refinement: with a Hausdorff tolerance, input vertices the loop's output passes
 // farther than the tolerance (a bump on a plate that the collapses flatten) are brought
-// back within it by splitting the output edges beside them.
+// back within it by splitting the output edges beside them, and a spike narrower than any
+// reference patch by a split at its tip.
 
 #include <gtest/gtest.h>
 
@@ -23,6 +24,16 @@ PolygonSoup plate_with_a_bump(double height) {
   return soup;
 }
 
+// The same plate, flat, with one input vertex raised `height`: a spike two cells wide.
+PolygonSoup plate_with_a_spike(double height) {
+  constexpr int n = 40;
+  PolygonSoup soup = testing::flat_grid_plate(n, 1.0 / n);
+  for (auto& p : soup.points) {
+    if (std::abs(p.x() - 17.0 / n) < 1e-9 && std::abs(p.y() - 23.0 / n) < 1e-9) p.z() = height;
+  }
+  return soup;
+}
+
 // The largest distance of an input vertex from the output surface.
 double backward_distance(const TriMesh& out, const ReferenceGeometry& ref) {
   const TriangleBvh bvh(out);
@@ -36,6 +47,21 @@ double backward_distance(const TriMesh& out, const ReferenceGeometry& ref) {
 TEST(RemeshFarInput, ABumpBetweenOutputVerticesIsBroughtWithinTheTolerance) {
   const double tolerance = 0.0025;
   auto p = testing::uniform_pipeline(plate_with_a_bump(0.02), 0.3);
+  RemeshParameters params;
+  params.hausdorff_tolerance = tolerance;
+  const RemeshResult r = testing::run_remesh(p, params);
+  EXPECT_LE(backward_distance(r.mesh, *p.reference), tolerance * (1 + 1e-9));
+  EXPECT_LE(testing::max_distance_to_input(r.mesh, *p.reference), tolerance * (1 + 1e-9));
+  EXPECT_EQ(testing::boundary_loops(r.mesh), 1);
+  EXPECT_GT(testing::min_alpha(r.mesh, *p.cs, *p.reference), 0.0);
+}
+
+// A split at the midpoint of the output edge nearest the spike does not bring its tip nearer
+// (with midpoints alone it ends 3.4e-3 from the output); the stalled tip is then split onto
+// itself.
+TEST(RemeshFarInput, ASpikeNarrowerThanThePatchesIsReachedAtItsTip) {
+  const double tolerance = 0.0025;
+  auto p = testing::uniform_pipeline(plate_with_a_spike(0.02), 0.3);
   RemeshParameters params;
   params.hausdorff_tolerance = tolerance;
   const RemeshResult r = testing::run_remesh(p, params);

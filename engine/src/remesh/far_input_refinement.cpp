@@ -6,13 +6,17 @@
 // splits the edge of the output triangle nearest to it that passes closest to it, or the next
 // one: the first whose split passes the loop's split tests and makes no triangle under
 // min_alpha. The new vertex is the edge's midpoint on the reference, as in the loop (placing it
-// at the input vertex itself did worse on bunny: 0.126 % D against 0.099 %). A face is split
-// once a round; rounds repeat while a split was made, at most kRounds times. Sequential in
+// at the input vertex itself did worse on bunny: 0.126 % D against 0.099 %), except for a
+// vertex that stalled: one a previous round's split did not bring nearer, such as a spike of
+// scan noise narrower than the patches, whose reference smooths it away. Its split goes to the
+// input vertex itself when that split is valid (bunny at 2e-3: 0.246 → 0.200 % D). A face is
+// split once a round; rounds repeat while a split was made, at most kRounds times. Sequential in
 // that order, so the result does not depend on threads (distances are measured in parallel).
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -27,6 +31,8 @@ namespace acsmesh::remesh_ops {
 namespace {
 
 constexpr int kRounds = 4;
+// A far vertex whose distance fell by less than this share since the previous round stalled.
+constexpr double kStalled = 0.9;
 
 struct FarPoint {
   double distance;
@@ -63,6 +69,18 @@ std::vector<FarPoint> far_input_vertices(const RemeshState& s, double tolerance)
   return far;
 }
 
+// The split vertex of e at the input vertex p itself, for a far vertex that a round's split at
+// the edge's midpoint did not bring nearer: a bump narrower than the patch fits (scan noise)
+// is smoothed away by the reference, so no midpoint on it comes closer.
+bool place_at_input_vertex(const RemeshState& s, OpenMesh::EdgeHandle e, const Eigen::Vector3d& p,
+                           Eigen::Vector3d& q, VertexData& dq) {
+  const auto a = s.mesh.from_vertex_handle(s.mesh.halfedge_handle(e, 0));
+  const SurfaceProjection on_input = s.ref.closest_on_input(p, s.vd(a).triangle);
+  q = on_input.point;
+  dq = s.make_vertex_data(q, on_input.normal, on_input.triangle, kNoCurve, kNoSegment);
+  return q.allFinite();
+}
+
 }  // namespace
 
 std::size_t refine_far_input(RemeshState& s, double min_alpha) {
@@ -70,14 +88,24 @@ std::size_t refine_far_input(RemeshState& s, double min_alpha) {
   if (!(tolerance > 0)) return 0;
   TriMesh& m = s.mesh;
   std::size_t splits = 0;
+  // Each input vertex's distance in the previous round (infinity: not far then).
+  std::vector<double> previous(s.ref.input_points().size(),
+                               std::numeric_limits<double>::infinity());
   for (int round = 0; round < kRounds; ++round) {
     s.compact();  // the BVH indexes faces by handle: no deleted ones
     const std::vector<FarPoint> far = far_input_vertices(s, tolerance);
+    std::vector<char> stalled(far.size(), 0);
+    for (std::size_t i = 0; i < far.size(); ++i) {
+      stalled[i] = far[i].distance > kStalled * previous[far[i].input_vertex];
+    }
+    std::fill(previous.begin(), previous.end(), std::numeric_limits<double>::infinity());
+    for (const FarPoint& f : far) previous[f.input_vertex] = f.distance;
     if (far.empty()) break;
     if (s.p.max_vertices > 0 && m.n_vertices() + far.size() > s.p.max_vertices) break;
     std::vector<char> touched(m.n_faces(), 0);
     std::size_t round_splits = 0;
-    for (const FarPoint& f : far) {
+    for (std::size_t i = 0; i < far.size(); ++i) {
+      const FarPoint& f = far[i];
       const OpenMesh::FaceHandle face(static_cast<int>(f.face));
       if (touched[f.face]) continue;
       const Eigen::Vector3d& p = s.ref.input_points()[f.input_vertex];
@@ -102,13 +130,17 @@ std::size_t refine_far_input(RemeshState& s, double min_alpha) {
           }
         }
         if (!free) continue;
+        // A stalled vertex's split is tried at the vertex first, then at the midpoint.
+        auto splits_well = [&](bool at_input_vertex, Eigen::Vector3d& q, VertexData& dq) {
+          double worst = 0.0;
+          const bool placed = at_input_vertex ? place_at_input_vertex(s, e, p, q, dq)
+                                              : place_split_vertex(s, e, q, dq);
+          return placed && split_keeps_validity(s, e, q, dq, &worst) && worst >= min_alpha;
+        };
         Eigen::Vector3d q;
         VertexData dq;
-        double worst = 0.0;
-        if (!place_split_vertex(s, e, q, dq) || !split_keeps_validity(s, e, q, dq, &worst) ||
-            worst < min_alpha) {
-          continue;
-        }
+        const bool at_vertex = stalled[i] && !s.is_feature(e);
+        if (!(at_vertex && splits_well(true, q, dq)) && !splits_well(false, q, dq)) continue;
         for (int side = 0; side < 2; ++side) {
           const auto g = m.face_handle(m.halfedge_handle(e, side));
           if (g.is_valid()) touched[g.idx()] = 1;
