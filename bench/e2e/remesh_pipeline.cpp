@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
   app.add_option("file", file, "Mesh file")->required();
   app.add_option("--hausdorff", p.hausdorff, "Tolerance relative to D (0 = off)");
   app.add_option("--curvature-ratio", p.curvature_ratio,
-                 "γc (0 = the pipeline's default: 0.15, or 0.5 with --hausdorff)");
+                 "γc (0 = the pipeline's default: 0.15, or 1 with --hausdorff)");
   app.add_option("--threads", p.threads, "Worker threads (0 = all)");
   app.add_option("--samples", p.quality.hausdorff_samples, "Hausdorff samples per side");
   CLI11_PARSE(app, argc, argv);

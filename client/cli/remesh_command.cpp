@@ -106,7 +106,7 @@ void register_remesh_command(CLI::App& app, int& exit_code) {
       ->default_val(p.h_max)
       ->check(CLI::Range(1e-9, 10.0));
   cmd->add_option("--curvature-ratio", p.curvature_ratio,
-                  "γc: edge length per curvature radius (default 0.15, or 0.5 with --hausdorff)")
+                  "γc: edge length per curvature radius (default 0.15, or 1 with --hausdorff)")
       ->check(CLI::Range(1e-4, 100.0));
   cmd->add_option("--max-anisotropy", p.max_anisotropy, "γa: largest size ratio in one metric")
       ->default_val(p.max_anisotropy)

@@ -70,7 +70,7 @@ import json, sys
 h, d = (json.load(open('$tmp/%s.json' % k)) for k in ('fandisk_h', 'fandisk'))
 sys.exit(0 if h['hausdorff']['max'] <= 1e-3 and h['triangles'] < d['triangles'] else 1)"
 remesh_and_check fandisk_h_gc "$data/fandisk.off" 1 0 "" --hausdorff 1e-3 --curvature-ratio 0.15
-check "fandisk --hausdorff with an explicit γc keeps it (more triangles than γc 0.5)" "$py" -c "
+check "fandisk --hausdorff with an explicit γc keeps it (more triangles than its default γc 1)" "$py" -c "
 import json, sys
 a, b = (json.load(open('$tmp/%s.json' % k))['triangles'] for k in ('fandisk_h_gc', 'fandisk_h'))
 sys.exit(0 if a > b else 1)"

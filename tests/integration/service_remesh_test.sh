@@ -12,7 +12,10 @@ check "in-process remesh exit 0" test $? -eq 0
   --report "$tmp/remote.json" >"$tmp/remote.txt"
 check "remesh --server exit 0" test $? -eq 0
 check "remote result says via" grep -q "via $addr" "$tmp/remote.txt"
-"$py" - "$tmp/local.obj" "$tmp/remote.obj" <<'PY'
+# Whether two OBJ files hold the same mesh. Draco may reorder vertices and faces: compared as
+# sorted oriented triangles of float32-rounded corners.
+same_mesh() {
+  "$py" - "$1" "$2" <<'PY'
 import sys
 def load(p):
     v, f = [], []
@@ -36,11 +39,24 @@ def triangles(v, f):
 assert triangles(v0, f0) == triangles(v1, f1), "the meshes differ"
 print("same mesh")
 PY
+}
+
+same_mesh "$tmp/local.obj" "$tmp/remote.obj"
 check "service and in-process give the same mesh" test $? -eq 0
 check "remote report has the quality figures" test \
   "$(json "$tmp/remote.json" "j['metric_length']['share_in_range'] > 0.9 and j['vertices'] > 0")" = True
 check "remote report sampled 100000 points per direction (+ vertices)" test \
   "$(json "$tmp/remote.json" "j['hausdorff']['samples_forward'] == 100000 + j['vertices']")" = True
+
+# With a tolerance too: the service sizes its control space as the in-process pipeline does
+# (decision 0004), so the meshes are the same.
+"$bin" remesh "$data/fandisk.off" -o "$tmp/local_h.obj" --hausdorff 1e-3 --quiet --no-quality \
+  >/dev/null
+"$bin" remesh "$data/fandisk.off" -o "$tmp/remote_h.obj" --hausdorff 1e-3 --server "$addr" \
+  --quiet >/dev/null
+check "remesh --server --hausdorff exit 0" test $? -eq 0
+same_mesh "$tmp/local_h.obj" "$tmp/remote_h.obj"
+check "--hausdorff: service and in-process give the same mesh" test $? -eq 0
 
 # --quality-samples sets how many points each Remesh samples, nothing else.
 default_addr=$addr

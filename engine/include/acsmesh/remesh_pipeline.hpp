@@ -22,13 +22,18 @@
 namespace acsmesh {
 
 // γc used when a Hausdorff tolerance is set and γc is not: the tolerance then sets the sizes and
-// γc only bounds the arc an edge spans (about 29°).
-inline constexpr double kHausdorffModeCurvatureRatio = 0.5;
-// Share of the Hausdorff tolerance that the chord bound of the sizes and the remesher's guard
-// aim for: both look at vertices and edge midpoints, while a triangle's centre lies farther from
+// γc only keeps an edge within about one curvature radius (decision 0004: at 0.5 γc, not the
+// tolerance, still set the sizes of camelhead and bunny_loop2).
+inline constexpr double kHausdorffModeCurvatureRatio = 1.0;
+// Share of the Hausdorff tolerance that the remesher's guard and its far-input refinement aim
+// for: both look at vertices and edge midpoints, while a triangle's centre lies farther from
 // the surface (κh²/6 against κh²/8 for an edge) and edges up to √2 in the metric are kept, so
 // aiming at the full tolerance overshoots it.
 inline constexpr double kToleranceShare = 0.65;
+// Share of the tolerance in the chord bound of the sizes, h ≤ √(8·share·TOL·D/κ). Larger than
+// the guard's: the guard and the refinement keep the distance where the sizes alone would pass
+// it (at 0.65 bunny_loop2 ended at 0.065 % D for a 0.1 % request; at 1.0 bunny at 2e-3 passed it).
+inline constexpr double kChordToleranceShare = 0.8;
 
 // Every parameter of the paper plus the Hausdorff tolerance. Lengths marked "× D" are relative
 // to the bounding-box diagonal D of the prepared input.
@@ -44,8 +49,8 @@ struct PipelineParameters {
   double sharp_angle_degrees = 60.0;
   BuildMethod method = BuildMethod::kIntersection;
   ReuseMode reuse = ReuseMode::kFaceOnly;
-  // × D; 0 = off. When set, sizes are bounded by the chord error √(8·TOL·D/κ) along each
-  // principal direction and the remesher's Hausdorff guard uses the same distance.
+  // × D; 0 = off. When set, sizes are bounded by the chord error √(8·0.8·TOL·D/κ) along each
+  // principal direction and the remesher's Hausdorff guard aims at 0.65·TOL·D (see above).
   double hausdorff = 0.0;
   RemeshParameters remesh;
   bool measure_quality = true;

@@ -141,7 +141,7 @@ BuiltControlSpace build_octree_control_space(const PreparedMesh& prepared,
   so.sizing.h_max = p.h_max * d;
   so.sizing.gamma_c = p.effective_curvature_ratio();
   so.sizing.gamma_a = p.max_anisotropy;
-  so.sizing.chord_tolerance = kToleranceShare * p.hausdorff * d;
+  so.sizing.chord_tolerance = kChordToleranceShare * p.hausdorff * d;
   so.neighbourhood.layers = p.layers;
   so.reuse = p.reuse;
   so.threads = p.threads;
