@@ -40,23 +40,27 @@ struct FarPoint {
   std::uint32_t face;  // nearest output face
 };
 
-// Input vertices farther than the tolerance from the output, farthest first.
-std::vector<FarPoint> far_input_vertices(const RemeshState& s, double tolerance) {
+// Input vertices farther than the tolerance from the output, farthest first, among
+// `candidates` (empty: all of them).
+std::vector<FarPoint> far_input_vertices(const RemeshState& s, double tolerance,
+                                         const std::vector<std::uint32_t>& candidates) {
   const TriangleBvh bvh(s.mesh);
   const auto points = s.ref.input_points();
-  std::vector<FarPoint> hit(points.size(), FarPoint{0.0, 0, 0});
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1024),
+  const std::size_t n = candidates.empty() ? points.size() : candidates.size();
+  std::vector<FarPoint> hit(n, FarPoint{0.0, 0, 0});
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024),
                     [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                      for (std::size_t k = r.begin(); k != r.end(); ++k) {
+                        const std::uint32_t i =
+                            candidates.empty() ? static_cast<std::uint32_t>(k) : candidates[k];
                         SurfacePoint sp;
                         // Only points beyond the tolerance matter: search outside it alone.
                         if (bvh.closest_point_within(points[i], tolerance * tolerance, sp)) {
                           continue;
                         }
                         const SurfacePoint far = bvh.closest_point(points[i]);
-                        hit[i] =
-                            FarPoint{std::sqrt(far.squared_distance), static_cast<std::uint32_t>(i),
-                                     bvh.source_face(far.triangle)};
+                        hit[k] = FarPoint{std::sqrt(far.squared_distance), i,
+                                          bvh.source_face(far.triangle)};
                       }
                     });
   std::vector<FarPoint> far;
@@ -91,16 +95,22 @@ std::size_t refine_far_input(RemeshState& s, double min_alpha) {
   // Each input vertex's distance in the previous round (infinity: not far then).
   std::vector<double> previous(s.ref.input_points().size(),
                                std::numeric_limits<double>::infinity());
+  std::vector<std::uint32_t> candidates;  // empty: every input vertex
   for (int round = 0; round < kRounds; ++round) {
     s.compact();  // the BVH indexes faces by handle: no deleted ones
-    const std::vector<FarPoint> far = far_input_vertices(s, tolerance);
+    // After the first round only the vertices still far then are measured again: a round's
+    // splits bring the surface nearer to the input, and measuring all of them each round was
+    // ~9 % of bunny's pipeline.
+    const std::vector<FarPoint> far = far_input_vertices(s, tolerance, candidates);
+    if (far.empty()) break;
+    candidates.clear();
+    for (const FarPoint& f : far) candidates.push_back(f.input_vertex);
     std::vector<char> stalled(far.size(), 0);
     for (std::size_t i = 0; i < far.size(); ++i) {
       stalled[i] = far[i].distance > kStalled * previous[far[i].input_vertex];
     }
     std::fill(previous.begin(), previous.end(), std::numeric_limits<double>::infinity());
     for (const FarPoint& f : far) previous[f.input_vertex] = f.distance;
-    if (far.empty()) break;
     if (s.p.max_vertices > 0 && m.n_vertices() + far.size() > s.p.max_vertices) break;
     std::vector<char> touched(m.n_faces(), 0);
     std::size_t round_splits = 0;
