@@ -48,21 +48,20 @@ std::vector<FarPoint> far_input_vertices(const RemeshState& s, double tolerance,
   const auto points = s.ref.input_points();
   const std::size_t n = candidates.empty() ? points.size() : candidates.size();
   std::vector<FarPoint> hit(n, FarPoint{0.0, 0, 0});
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t k = r.begin(); k != r.end(); ++k) {
-                        const std::uint32_t i =
-                            candidates.empty() ? static_cast<std::uint32_t>(k) : candidates[k];
-                        SurfacePoint sp;
-                        // Only points beyond the tolerance matter: search outside it alone.
-                        if (bvh.closest_point_within(points[i], tolerance * tolerance, sp)) {
-                          continue;
-                        }
-                        const SurfacePoint far = bvh.closest_point(points[i]);
-                        hit[k] = FarPoint{std::sqrt(far.squared_distance), i,
-                                          bvh.source_face(far.triangle)};
-                      }
-                    });
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, n, 1024), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t k = r.begin(); k != r.end(); ++k) {
+          const std::uint32_t i =
+              candidates.empty() ? static_cast<std::uint32_t>(k) : candidates[k];
+          SurfacePoint sp;
+          // Only points beyond the tolerance matter: search outside it alone.
+          if (bvh.closest_point_within(points[i], tolerance * tolerance, sp)) {
+            continue;
+          }
+          const SurfacePoint far = bvh.closest_point(points[i]);
+          hit[k] = FarPoint{std::sqrt(far.squared_distance), i, bvh.source_face(far.triangle)};
+        }
+      });
   std::vector<FarPoint> far;
   for (const FarPoint& f : hit) {
     if (f.distance > tolerance) far.push_back(f);
