@@ -229,6 +229,11 @@ void generate_face_only(const PreparedMesh& prepared, const SourceGenerationOpti
       }
     }
   });
+  // One allocation for all: growing by doubling copied bunny_loop2's 1.1 M sources several
+  // times over, each time into freshly faulted pages.
+  std::size_t total = result.sources.size();
+  for (const Chunk& part : parts) total += part.faces.size() + part.contours.size();
+  result.sources.reserve(total);
   for (const Chunk& part : parts) {
     result.sources.insert(result.sources.end(), part.faces.begin(), part.faces.end());
     add_stats(result.stats, part.stats);
@@ -305,6 +310,7 @@ void generate_with_reuse(const PreparedMesh& prepared, const SourceGenerationOpt
       if (serve(q, tolerance, g)) ++stats.reused;
     }
   }
+  result.sources.reserve(result.sources.size() + stats.face_sources + contours.size());
   for (auto& s : per_face) {
     if (s) result.sources.push_back(*s);
   }
