@@ -172,11 +172,27 @@ TriangulatedMesh triangulate_polygons(const PreparedMesh& prepared) {
   // The polygons are split in a copy of the prepared halfedge mesh (insert_edge), so that
   // every vertex, edge and face index stays what it was and cut edges (two boundary edges on
   // the same vertex pair) stay cut; the TriMesh then takes that connectivity as it is.
-  PolyMesh work = prepared.mesh;
-  const std::size_t polygon_count = work.n_faces(), polygon_edges = work.n_edges();
+  const PolyMesh& input = prepared.mesh;
+  const std::size_t polygon_count = input.n_faces(), polygon_edges = input.n_edges();
   TriangulatedMesh out;
   out.face_polygon.resize(polygon_count);
   for (std::size_t f = 0; f < polygon_count; ++f) out.face_polygon[f] = std::uint32_t(f);
+  out.edge_flags.assign(polygon_edges, 0);
+  std::copy(prepared.edge_flags.begin(),
+            prepared.edge_flags.begin() +
+                static_cast<std::ptrdiff_t>(std::min(polygon_edges, prepared.edge_flags.size())),
+            out.edge_flags.begin());
+  out.vertex_flags = prepared.vertex_flags;
+  // An all-triangle input (scans, most reconstructions) needs no copy to cut polygons in:
+  // bunny_loop2's 1.1 M-face halfedge mesh was copied twice.
+  const bool all_triangles = std::none_of(input.faces_begin(), input.faces_end(), [&](auto f) {
+    return !input.status(f).deleted() && input.valence(f) > 3;
+  });
+  if (all_triangles) {
+    out.mesh.assign(input);
+    return out;
+  }
+  PolyMesh work = input;
 
   std::vector<OpenMesh::HalfedgeHandle> out_halfedge;  // per loop corner: to the next corner
   std::vector<OpenMesh::VertexHandle> corners;
@@ -210,12 +226,7 @@ TriangulatedMesh triangulate_polygons(const PreparedMesh& prepared) {
   }
   out.face_polygon.resize(work.n_faces());
   out.mesh.assign(work);
-  out.edge_flags.assign(out.mesh.n_edges(), 0);
-  std::copy(prepared.edge_flags.begin(),
-            prepared.edge_flags.begin() +
-                static_cast<std::ptrdiff_t>(std::min(polygon_edges, prepared.edge_flags.size())),
-            out.edge_flags.begin());
-  out.vertex_flags = prepared.vertex_flags;
+  out.edge_flags.resize(out.mesh.n_edges(), 0);  // diagonals are not features
   return out;
 }
 
