@@ -38,9 +38,16 @@ std::size_t flip_edges(RemeshState& s) {
   // here and updated by each flip (no vertex moves while flipping).
   std::vector<int> valence(m.n_vertices());
   std::vector<std::uint8_t> regular(m.n_vertices());  // bit 0: corner, bit 1: boundary
+  // Counted over the edges in one linear sweep: circulating every vertex chased pointers
+  // through the whole mesh twice a pass.
+  for (auto e : m.edges()) {
+    if (m.status(e).deleted()) continue;
+    const auto h = m.halfedge_handle(e, 0);
+    ++valence[m.from_vertex_handle(h).idx()];
+    ++valence[m.to_vertex_handle(h).idx()];
+  }
   for (auto v : m.vertices()) {
     if (m.status(v).deleted()) continue;
-    valence[v.idx()] = static_cast<int>(m.valence(v));
     regular[v.idx()] = (s.vd(v).corner ? 1 : 0) | (m.is_boundary(v) ? 2 : 0);
   }
   auto excess = [&](OpenMesh::VertexHandle v, int change) {
