@@ -6,8 +6,13 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 #include <thread>
+
+#include <tbb/task_arena.h>
+
+#include "mesh/median_split_tree.hpp"
 
 #include "prep_test_support.hpp"
 #include "surface_meshes.hpp"
@@ -207,6 +212,45 @@ TEST(TriangleBvh, ViewingAndMovedGiveTheSameBitsAsCopying) {
   std::vector<Eigen::Vector3d> p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
   const std::vector<std::array<std::uint32_t, 3>> bad = {{0, 1, 3}};
   EXPECT_THROW(TriangleBvh::viewing(p, bad), std::invalid_argument);
+}
+
+// The size formula against building the tree by recursion.
+std::uint64_t nodes_by_recursion(std::uint64_t count, std::uint64_t leaf_size) {
+  if (count <= leaf_size) return 1;
+  return 1 + nodes_by_recursion(count / 2, leaf_size) +
+         nodes_by_recursion(count - count / 2, leaf_size);
+}
+
+TEST(MedianSplitTree, NodeCountMatchesTheRecursion) {
+  for (std::uint64_t leaf : {1, 2, 4, 7}) {
+    for (std::uint64_t c = 1; c <= 3000; ++c) {
+      ASSERT_EQ(median_split_tree_nodes(c, leaf), nodes_by_recursion(c, leaf)) << c << " " << leaf;
+    }
+    for (std::uint64_t c : {65535ull, 65536ull, 65537ull, 100003ull, (1ull << 20) + 5}) {
+      ASSERT_EQ(median_split_tree_nodes(c, leaf), nodes_by_recursion(c, leaf)) << c << " " << leaf;
+    }
+  }
+}
+
+// Above the parallel threshold the two subtrees of a range are built concurrently: the nodes,
+// and so every answer, are the same for one thread and for several, and still exact.
+TEST(TriangleBvh, ParallelBuildGivesTheSameTreeForAnyThreadCount) {
+  const TriangleSet s = from_soup(testing::icosphere(1.0, 6, 0.3));  // 81 920 triangles
+  ASSERT_GT(s.triangles.size(), 80000u);
+  std::optional<TriangleBvh> one, two;
+  tbb::task_arena(1).execute([&] { one.emplace(s.points, s.triangles); });
+  tbb::task_arena(2).execute([&] { two.emplace(s.points, s.triangles); });
+  EXPECT_EQ(one->node_count(), median_split_tree_nodes(s.triangles.size(), 4));
+  EXPECT_EQ(one->node_count(), two->node_count());
+  const auto queries = random_queries(s, 60, 17);
+  for (const auto& p : queries) {
+    const SurfacePoint a = one->closest_point(p), b = two->closest_point(p);
+    EXPECT_EQ(a.triangle, b.triangle);
+    EXPECT_EQ(a.squared_distance, b.squared_distance);
+    EXPECT_EQ(a.point, b.point);
+    const double expected = brute_force_squared(s, p);
+    EXPECT_NEAR(a.squared_distance, expected, 1e-12 * (1 + expected));
+  }
 }
 
 TEST(TriangleBvh, EmptySet) {

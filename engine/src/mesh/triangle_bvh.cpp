@@ -1,5 +1,9 @@
 #include "acsmesh/triangle_bvh.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
+
 #include <algorithm>
 #include <cassert>
 #include <limits>
@@ -7,10 +11,14 @@
 #include <stdexcept>
 #include <utility>
 
+#include "mesh/median_split_tree.hpp"
+
 namespace acsmesh {
 namespace {
 
 constexpr std::uint32_t kLeafSize = 4;
+// Ranges at least this long build their two subtrees in parallel.
+constexpr std::uint32_t kParallelRange = 1u << 14;
 
 // Closest point on segment [a, b] with its parameter; a zero-length segment gives a.
 double closest_on_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
@@ -153,60 +161,71 @@ void TriangleBvh::build() {
   leaf_triangles_.clear();
   if (n == 0) return;
   std::vector<Eigen::Vector3d> centroid(n), lo(n), hi(n);
-  for (std::size_t t = 0; t < n; ++t) {
-    const auto& a = points_[triangles_[t][0]];
-    const auto& b = points_[triangles_[t][1]];
-    const auto& c = points_[triangles_[t][2]];
-    lo[t] = a.cwiseMin(b).cwiseMin(c);
-    hi[t] = a.cwiseMax(b).cwiseMax(c);
-    centroid[t] = (a + b + c) / 3.0;
-  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t t = r.begin(); t != r.end(); ++t) {
+                        const auto& a = points_[triangles_[t][0]];
+                        const auto& b = points_[triangles_[t][1]];
+                        const auto& c = points_[triangles_[t][2]];
+                        lo[t] = a.cwiseMin(b).cwiseMin(c);
+                        hi[t] = a.cwiseMax(b).cwiseMax(c);
+                        centroid[t] = (a + b + c) / 3.0;
+                      }
+                    });
   std::vector<std::uint32_t> order(n);
   std::iota(order.begin(), order.end(), 0u);
-  // A median split halves the range, so about 2n/kLeafSize nodes suffice.
-  nodes_.reserve(2 * (n / kLeafSize + 1));
+  nodes_.resize(median_split_tree_nodes(n, kLeafSize));
 
-  // Iterative construction (explicit stack of ranges) in depth-first order: the left child of
-  // a node is the node right after it, the right child's index is patched in once known.
-  struct Task {
-    std::uint32_t begin, end, parent;  // parent = node whose `first` receives this index
+  // Depth-first layout: the left child of a node is the node right after it, the right child
+  // follows the left subtree, whose size median_split_tree_nodes knows in advance. So the two
+  // subtrees of a large range are built in parallel, each into its own slots, and the nodes
+  // come out the same for any thread count. The ranges of `order` they sort are disjoint.
+  struct Builder {
+    const std::vector<Eigen::Vector3d>& centroid;
+    const std::vector<Eigen::Vector3d>& lo;
+    const std::vector<Eigen::Vector3d>& hi;
+    std::vector<std::uint32_t>& order;
+    std::vector<Node>& nodes;
+
+    void operator()(std::uint32_t begin, std::uint32_t end, std::uint32_t index) const {
+      Node node;
+      node.lo = lo[order[begin]];
+      node.hi = hi[order[begin]];
+      Eigen::Vector3d clo = centroid[order[begin]], chi = clo;
+      for (std::uint32_t i = begin + 1; i < end; ++i) {
+        node.lo = node.lo.cwiseMin(lo[order[i]]);
+        node.hi = node.hi.cwiseMax(hi[order[i]]);
+        clo = clo.cwiseMin(centroid[order[i]]);
+        chi = chi.cwiseMax(centroid[order[i]]);
+      }
+      const std::uint32_t count = end - begin;
+      if (count <= kLeafSize) {
+        // Leaves come left to right, so a leaf's range of `order` is its leaf order.
+        node.first = begin;
+        node.count = count;
+        nodes[index] = node;
+        return;
+      }
+      int axis = 0;
+      (chi - clo).maxCoeff(&axis);
+      const std::uint32_t mid = begin + count / 2;
+      std::nth_element(
+          order.begin() + begin, order.begin() + mid, order.begin() + end,
+          [&](std::uint32_t x, std::uint32_t y) { return centroid[x][axis] < centroid[y][axis]; });
+      const auto right =
+          static_cast<std::uint32_t>(index + 1 + median_split_tree_nodes(mid - begin, kLeafSize));
+      node.first = right;
+      nodes[index] = node;
+      if (count >= kParallelRange) {
+        tbb::parallel_invoke([&] { (*this)(begin, mid, index + 1); },
+                             [&] { (*this)(mid, end, right); });
+      } else {
+        (*this)(begin, mid, index + 1);
+        (*this)(mid, end, right);
+      }
+    }
   };
-  constexpr std::uint32_t kNoParent = std::numeric_limits<std::uint32_t>::max();
-  std::vector<Task> tasks{{0, static_cast<std::uint32_t>(n), kNoParent}};
-  while (!tasks.empty()) {
-    const Task task = tasks.back();
-    tasks.pop_back();
-    const std::uint32_t index = static_cast<std::uint32_t>(nodes_.size());
-    if (task.parent != kNoParent) nodes_[task.parent].first = index;
-    Node node;
-    node.lo = lo[order[task.begin]];
-    node.hi = hi[order[task.begin]];
-    Eigen::Vector3d clo = centroid[order[task.begin]], chi = clo;
-    for (std::uint32_t i = task.begin + 1; i < task.end; ++i) {
-      node.lo = node.lo.cwiseMin(lo[order[i]]);
-      node.hi = node.hi.cwiseMax(hi[order[i]]);
-      clo = clo.cwiseMin(centroid[order[i]]);
-      chi = chi.cwiseMax(centroid[order[i]]);
-    }
-    const std::uint32_t count = task.end - task.begin;
-    if (count <= kLeafSize) {
-      // Leaves come left to right, so a leaf's range of `order` is its leaf order.
-      node.first = task.begin;
-      node.count = count;
-      nodes_.push_back(node);
-      continue;
-    }
-    int axis = 0;
-    (chi - clo).maxCoeff(&axis);
-    const std::uint32_t mid = task.begin + count / 2;
-    std::nth_element(
-        order.begin() + task.begin, order.begin() + mid, order.begin() + task.end,
-        [&](std::uint32_t x, std::uint32_t y) { return centroid[x][axis] < centroid[y][axis]; });
-    nodes_.push_back(node);
-    // Right pushed first so that the left child is built next, right after its parent.
-    tasks.push_back({mid, task.end, index});
-    tasks.push_back({task.begin, mid, kNoParent});
-  }
+  Builder{centroid, lo, hi, order, nodes_}(0, static_cast<std::uint32_t>(n), 0);
   leaf_triangles_ = std::move(order);
 }
 
