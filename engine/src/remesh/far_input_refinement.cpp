@@ -128,7 +128,8 @@ std::size_t refine_far_input(RemeshState& s, double min_alpha) {
       std::sort(edges.begin(), edges.end(), [](const auto& x, const auto& y) {
         return x.first != y.first ? x.first < y.first : x.second.idx() < y.second.idx();
       });
-      for (const auto& [distance, e] : edges) {
+      for (const auto& candidate : edges) {
+        const OpenMesh::EdgeHandle e = candidate.second;  // a lambda below captures it
         // Its other face is split too: it must not have been split already this round.
         bool free = true;
         for (int side = 0; side < 2; ++side) {
