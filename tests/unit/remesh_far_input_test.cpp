@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "acsmesh/triangle_bvh.hpp"
 #include "remesh_test_support.hpp"
@@ -44,9 +45,11 @@ double backward_distance(const TriMesh& out, const ReferenceGeometry& ref) {
   return worst;
 }
 
-TEST(RemeshFarInput, ABumpBetweenOutputVerticesIsBroughtWithinTheTolerance) {
+// Remeshes a plate at uniform size 0.3 with a 2.5e-3 tolerance: the input within it of the
+// output and the output within it of the input, one boundary loop, no inverted triangle.
+void expect_plate_within_the_tolerance(PolygonSoup plate) {
   const double tolerance = 0.0025;
-  auto p = testing::uniform_pipeline(plate_with_a_bump(0.02), 0.3);
+  auto p = testing::uniform_pipeline(std::move(plate), 0.3);
   RemeshParameters params;
   params.hausdorff_tolerance = tolerance;
   const RemeshResult r = testing::run_remesh(p, params);
@@ -56,19 +59,15 @@ TEST(RemeshFarInput, ABumpBetweenOutputVerticesIsBroughtWithinTheTolerance) {
   EXPECT_GT(testing::min_alpha(r.mesh, *p.cs, *p.reference), 0.0);
 }
 
+TEST(RemeshFarInput, ABumpBetweenOutputVerticesIsBroughtWithinTheTolerance) {
+  expect_plate_within_the_tolerance(plate_with_a_bump(0.02));
+}
+
 // A split at the midpoint of the output edge nearest the spike does not bring its tip nearer
 // (with midpoints alone it ends 3.4e-3 from the output); the stalled tip is then split onto
 // itself.
 TEST(RemeshFarInput, ASpikeNarrowerThanThePatchesIsReachedAtItsTip) {
-  const double tolerance = 0.0025;
-  auto p = testing::uniform_pipeline(plate_with_a_spike(0.02), 0.3);
-  RemeshParameters params;
-  params.hausdorff_tolerance = tolerance;
-  const RemeshResult r = testing::run_remesh(p, params);
-  EXPECT_LE(backward_distance(r.mesh, *p.reference), tolerance * (1 + 1e-9));
-  EXPECT_LE(testing::max_distance_to_input(r.mesh, *p.reference), tolerance * (1 + 1e-9));
-  EXPECT_EQ(testing::boundary_loops(r.mesh), 1);
-  EXPECT_GT(testing::min_alpha(r.mesh, *p.cs, *p.reference), 0.0);
+  expect_plate_within_the_tolerance(plate_with_a_spike(0.02));
 }
 
 }  // namespace

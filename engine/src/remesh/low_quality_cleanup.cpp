@@ -1,9 +1,9 @@
 // Low-quality cleanup, run once after the remeshing loop: the loop's operators leave a few
 // triangles far below the α aim where their own rules block each other (a split would make a
 // worse child, a collapse a new edge above the split length, a flip would cut a feature edge,
-// smoothing keeps its quality floor). Each triangle below kTarget, worst first, tries in order
-// a flip of one of its non-feature edges, a collapse of one of its edges, a move of one of its
-// vertices and a split of its longest edge; the first operation that strictly raises the worst
+// smoothing keeps its quality floor). Each triangle below kCleanupTarget, worst first, tries in
+// order a flip of one of its non-feature edges, a collapse of one of its edges, a move of one of
+// its vertices and a split of its longest edge; the first operation that strictly raises the worst
 // α of the triangles it touches and passes the loop's guards (validity against the reference,
 // features, feature chords, Hausdorff) is kept. A collapse may leave an edge longer than the
 // split length, up to the longest edge already at its ends (or kLongerEdge × the boundary split
@@ -25,7 +25,6 @@ namespace acsmesh::remesh_ops {
 
 namespace {
 
-constexpr double kTarget = kCleanupTarget;
 constexpr double kLongerEdge = 2.0;  // a cleanup collapse may leave edges up to this × split length
 constexpr double kMinGain = 1e-4;    // α must rise by this much (no cycling on ties)
 constexpr int kMaxRounds = 8;
@@ -280,13 +279,13 @@ std::size_t clean_low_quality(RemeshState& s) {
     for (auto f : m.faces()) {
       if (m.status(f).deleted()) continue;
       const double a = s.face_alpha(f);
-      if (a < kTarget) queue.emplace_back(a, f.idx());
+      if (a < kCleanupTarget) queue.emplace_back(a, f.idx());
     }
     std::sort(queue.begin(), queue.end());
     std::size_t this_round = 0;
     for (const auto& [alpha, index] : queue) {
       const FH f(index);
-      if (m.status(f).deleted() || s.face_alpha(f) >= kTarget) continue;
+      if (m.status(f).deleted() || s.face_alpha(f) >= kCleanupTarget) continue;
       if (try_flips(s, f) || try_collapse(s, f) || try_move(s, f) || try_split(s, f)) {
         ++this_round;
       }
