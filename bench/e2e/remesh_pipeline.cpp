@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
   app.add_option("--hausdorff", p.hausdorff, "Tolerance relative to D (0 = off)");
   app.add_option("--curvature-ratio", p.curvature_ratio,
                  "γc (0 = the pipeline's default: 0.15, or 1 with --hausdorff)");
+  app.add_option("--layers", p.layers, "Rings of faces in each quadric fit (default 2)");
   app.add_option("--threads", p.threads, "Worker threads (0 = all)");
   app.add_option("--samples", p.quality.hausdorff_samples, "Hausdorff samples per side");
   CLI11_PARSE(app, argc, argv);
@@ -75,9 +76,9 @@ int main(int argc, char** argv) {
   const auto& q = out.outcome.quality;
   const std::size_t triangles = out.outcome.result.mesh.n_faces();
   double pipeline = 0.0, quality = 0.0;
-  std::printf("%s (%zu input faces), hausdorff tolerance %g·D, curvature ratio %g\n",
-              file.c_str(), out.prepared.mesh.n_faces(), p.hausdorff,
-              p.effective_curvature_ratio());
+  std::printf("%s (%zu input faces), hausdorff tolerance %g·D, curvature ratio %g, layers %d\n",
+              file.c_str(), out.prepared.mesh.n_faces(), p.hausdorff, p.effective_curvature_ratio(),
+              p.layers);
   for (const auto& [stage, seconds] : out.outcome.quality.stage_seconds) {
     std::printf("  %-14s %8.3f s\n", stage.c_str(), seconds);
     (stage == "quality" ? quality : pipeline) += seconds;

@@ -11,6 +11,14 @@ namespace acsmesh {
 // through factors so that nothing squares a condition number (docs/metric.md).
 Metric intersect(const Metric& m1, const Metric& m2);
 
+// The two halves of intersect(), for a caller that intersects one metric with many and keeps
+// its frame (INT insertion: one source, up to 27 nodes). intersect(m1, m2) is exactly
+// intersect_trivially(m1, m2, out) ? out : intersect_crossing(m1.frame(), m2.frame()).
+// True when m1 ∩ m2 is one of them (equal, or one inside the other); `out` then holds it.
+bool intersect_trivially(const Metric& m1, const Metric& m2, Metric& out);
+// M1 ∩ M2 from the two frames, for metrics neither of which contains the other.
+Metric intersect_crossing(const MetricFrame& f1, const MetricFrame& f2);
+
 // True when inner's unit ball lies inside outer's (inner asks for no larger size than outer in
 // any direction), decided with a safety margin of 1e-6: σmax(T_outer⁻¹·T_inner) ≤ 1 − 1e-6.
 // Then outer ∩ inner = inner exactly; intersect() uses it as its fast path.

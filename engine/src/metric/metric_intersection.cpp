@@ -20,15 +20,7 @@ bool metric_contains(const Metric& outer, const Metric& inner) {
   return std::isfinite(lambda_max) && lambda_max <= (1.0 - 1e-6) * (1.0 - 1e-6);
 }
 
-Metric intersect(const Metric& m1, const Metric& m2) {
-  if (m1 == m2) return m1;  // exact idempotence, and a cheap common case
-  // One metric inside the other is the common case in gradation smoothing and insertion.
-  if (metric_contains(m2, m1)) return m1;
-  if (metric_contains(m1, m2)) return m2;
-
-  const MetricFrame f1 = m1.frame();
-  const MetricFrame f2 = m2.frame();
-
+Metric intersect_crossing(const MetricFrame& f1, const MetricFrame& f2) {
   // Work in the frame of M1 with sizes scaled around 1, so that 1/h and products of sizes stay
   // far from overflow even for absurd units; intersection is homogeneous, so unscale at the end.
   const double hi = std::max(f1.sizes(2), f2.sizes(2));
@@ -57,6 +49,26 @@ Metric intersect(const Metric& m1, const Metric& m2) {
 
   const Eigen::Matrix3d t = f1.directions * t_local * f1.directions.transpose() / s;
   return Metric::from_length_form(t);
+}
+
+bool intersect_trivially(const Metric& m1, const Metric& m2, Metric& out) {
+  // m1 == m2 gives exact idempotence, and is a cheap common case; one metric inside the
+  // other is the common case in gradation smoothing and insertion.
+  if (m1 == m2 || metric_contains(m2, m1)) {
+    out = m1;
+    return true;
+  }
+  if (metric_contains(m1, m2)) {
+    out = m2;
+    return true;
+  }
+  return false;
+}
+
+Metric intersect(const Metric& m1, const Metric& m2) {
+  Metric out;
+  if (intersect_trivially(m1, m2, out)) return out;
+  return intersect_crossing(m1.frame(), m2.frame());
 }
 
 }  // namespace acsmesh
