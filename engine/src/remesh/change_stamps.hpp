@@ -44,6 +44,19 @@ class ChangeStamps {
     for (auto w : mesh_.vv_range(v)) changed(w);
   }
 
+  // The clock now, for a later unchanged_since: a test computed ahead of its use is still
+  // right while nothing it reads changed after this moment.
+  struct Moment {
+    std::uint32_t clock;
+    std::uint32_t restarts;
+  };
+  Moment now() const { return {clock_, restarts_}; }
+  // True when v did not change after `then` (false across a restart, which forgets every
+  // stamp).
+  bool unchanged_since(OpenMesh::VertexHandle v, Moment then) const {
+    return then.restarts == restarts_ && stamp(v) <= then.clock;
+  }
+
   // A failed test of v that reads only v and its neighbours.
   void vertex_failed(OpenMesh::VertexHandle v) { mesh_.property(vertex_failed_, v) = clock_; }
   void vertex_retry(OpenMesh::VertexHandle v) { mesh_.property(vertex_failed_, v) = kNever; }
@@ -82,6 +95,7 @@ class ChangeStamps {
     }
     for (auto e : mesh_.edges()) mesh_.property(edge_failed_, e) = kNever;
     clock_ = 1;
+    ++restarts_;
   }
   std::uint32_t stamp(OpenMesh::VertexHandle v) const { return mesh_.property(changed_, v); }
 
@@ -89,6 +103,7 @@ class ChangeStamps {
   // 32 bits are plenty for a tick per split, collapse, flip or smoothing colour and keep the
   // stamps at 4 bytes each (bunny_loop2's start mesh has 1.6 M edges; 64 bits added 41 MB).
   std::uint32_t clock_ = 1;  // above kNever, so a failure is always recorded as one
+  std::uint32_t restarts_ = 0;
   OpenMesh::VPropHandleT<std::uint32_t> changed_;
   OpenMesh::VPropHandleT<std::uint32_t> vertex_failed_;
   OpenMesh::EPropHandleT<std::uint32_t> edge_failed_;

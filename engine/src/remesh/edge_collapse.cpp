@@ -12,6 +12,10 @@
 #include <utility>
 #include <vector>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
 #include "acsmesh/prepared_mesh.hpp"
 #include "remesh/remesh_state.hpp"
 
@@ -156,11 +160,71 @@ void collapse_edge(RemeshState& s, OpenMesh::HalfedgeHandle h) {
   }
 }
 
+namespace {
+
+double collapse_threshold(const RemeshState& s, OpenMesh::EdgeHandle e) {
+  return s.is_feature(e) ? s.p.collapse_length_boundary : s.p.collapse_length;
+}
+
+// What collapse_short_edges decides about an edge before the topology test: the sides that
+// pass every test but the link condition and the Hausdorff guard, better α first, and the
+// guard's answer for the first. It reads only the edge's ends and their one-rings.
+struct CollapseVerdict {
+  int n_sides = 0;  // 0: no collapse (also for an edge no longer short)
+  std::array<OpenMesh::HalfedgeHandle, 2> sides;
+  bool first_near_input = false;
+};
+
+CollapseVerdict judge_collapse(const RemeshState& s, OpenMesh::EdgeHandle e) {
+  const TriMesh& m = s.mesh;
+  CollapseVerdict v;
+  if (m.status(e).deleted() || s.edge_length(e) >= collapse_threshold(s, e)) return v;
+  // The current worst α only matters for a collapse below the quality floor: computed then.
+  double before = std::numeric_limits<double>::quiet_NaN();
+  auto quality_before = [&] {
+    if (std::isnan(before)) before = current_quality(s, m.halfedge_handle(e, 0));
+    return before;
+  };
+  // The side with the better α among those that pass every test (side 0 on a tie). The α
+  // is needed on both sides to rank them; the link condition and the Hausdorff guard, the
+  // costly tests, run on the better side first and on the other only when the better one
+  // fails them (every test only rejects, so the choice is the same as testing both).
+  std::array<double, 2> quality{};
+  for (int side = 0; side < 2; ++side) {
+    const auto h = m.halfedge_handle(e, side);
+    if (!collapse_features_allow(s, h)) continue;
+    const double q = collapse_shape_quality(s, h);
+    if (q < 0 || (q < s.p.min_quality && q <= quality_before())) continue;
+    v.sides[v.n_sides] = h;
+    quality[v.n_sides++] = q;
+  }
+  if (v.n_sides == 2 && quality[1] > quality[0]) std::swap(v.sides[0], v.sides[1]);
+  if (v.n_sides > 0) v.first_near_input = collapse_stays_near_input(s, v.sides[0]);
+  return v;
+}
+
+// True when nothing judge_collapse read for e changed after `then`. Within the sweep only
+// collapses change the mesh, and nothing moves: a collapse stamps its kept vertex and that
+// vertex's new ring, which holds every vertex whose ring or incident edges it edited. So the
+// rings e's verdict read are as they were while neither end of e carries a later stamp.
+bool verdict_still_holds(const RemeshState& s, OpenMesh::EdgeHandle e, ChangeStamps::Moment then) {
+  const TriMesh& m = s.mesh;
+  const auto h = m.halfedge_handle(e, 0);
+  return s.stamps.unchanged_since(m.from_vertex_handle(h), then) &&
+         s.stamps.unchanged_since(m.to_vertex_handle(h), then);
+}
+
+// Queue entries judged together, in parallel, against the mesh as the batch starts. Batches
+// are small against a large mesh, so most verdicts still hold when their turn comes; below
+// kParallelQueue entries the queue is judged one by one.
+constexpr std::size_t kBatch = 2048;
+constexpr std::size_t kParallelQueue = 4 * kBatch;
+constexpr std::size_t kJudgeGrain = 64;
+
+}  // namespace
+
 std::size_t collapse_short_edges(RemeshState& s) {
   TriMesh& m = s.mesh;
-  auto threshold = [&](OpenMesh::EdgeHandle e) {
-    return s.is_feature(e) ? s.p.collapse_length_boundary : s.p.collapse_length;
-  };
   // Reserved for every edge: on a fine start mesh most edges are short, and growing by doubling
   // would hold the old and new buffers at once at the remesh's memory peak (bunny_loop2: 50 MB
   // against 27 MB). Pages past the entries actually written are never touched.
@@ -169,41 +233,45 @@ std::size_t collapse_short_edges(RemeshState& s) {
   for (auto e : m.edges()) {
     if (m.status(e).deleted()) continue;
     const double l = s.edge_length(e);
-    if (l < threshold(e)) queue.emplace_back(l, e.idx());
+    if (l < collapse_threshold(s, e)) queue.emplace_back(l, e.idx());
   }
-  std::sort(queue.begin(), queue.end());
+  // The (length, index) pairs are distinct, so any sort gives the same order.
+  tbb::parallel_sort(queue.begin(), queue.end());
+  // Shortest first, each edge against the mesh its predecessors left. The costly part of a
+  // decision (α of both sides, the Hausdorff guard) is judged ahead for a batch in parallel;
+  // a verdict whose edge's rings changed since is judged again, so the result is the one of
+  // judging every edge in turn, for any thread count. The link condition (OpenMesh's
+  // is_collapse_ok tags vertices as it goes) and the collapse itself stay sequential.
+  const bool ahead = s.judge_collapses_ahead && queue.size() >= kParallelQueue;
+  std::vector<CollapseVerdict> verdicts(ahead ? kBatch : 0);
   std::size_t collapses = 0;
-  for (const auto& [length, index] : queue) {
-    const OpenMesh::EdgeHandle e(index);
-    if (m.status(e).deleted() || s.edge_length(e) >= threshold(e)) continue;
-    // The current worst α only matters for a collapse below the quality floor: computed then.
-    double before = std::numeric_limits<double>::quiet_NaN();
-    auto quality_before = [&] {
-      if (std::isnan(before)) before = current_quality(s, m.halfedge_handle(e, 0));
-      return before;
-    };
-    // The side with the better α among those that pass every test (side 0 on a tie). The α
-    // is needed on both sides to rank them; the link condition and the Hausdorff guard, the
-    // costly tests, run on the better side first and on the other only when the better one
-    // fails them (every test only rejects, so the choice is the same as testing both).
-    std::array<std::pair<OpenMesh::HalfedgeHandle, double>, 2> sides;
-    int n_sides = 0;
-    for (int side = 0; side < 2; ++side) {
-      const auto h = m.halfedge_handle(e, side);
-      if (!collapse_features_allow(s, h)) continue;
-      const double q = collapse_shape_quality(s, h);
-      if (q < 0 || (q < s.p.min_quality && q <= quality_before())) continue;
-      sides[n_sides++] = {h, q};
+  for (std::size_t begin = 0; begin < queue.size(); begin += kBatch) {
+    const std::size_t end = std::min(queue.size(), begin + kBatch);
+    const ChangeStamps::Moment judged = s.stamps.now();
+    if (ahead) {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end, kJudgeGrain),
+                        [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                            verdicts[i - begin] =
+                                judge_collapse(s, OpenMesh::EdgeHandle(queue[i].second));
+                          }
+                        });
     }
-    if (n_sides == 2 && sides[1].second > sides[0].second) std::swap(sides[0], sides[1]);
-    OpenMesh::HalfedgeHandle chosen;
-    for (int i = 0; i < n_sides && !chosen.is_valid(); ++i) {
-      const auto h = sides[i].first;
-      if (collapse_topology_allows(s, h) && collapse_stays_near_input(s, h)) chosen = h;
+    for (std::size_t i = begin; i < end; ++i) {
+      const OpenMesh::EdgeHandle e(queue[i].second);
+      if (m.status(e).deleted()) continue;
+      const CollapseVerdict v =
+          ahead && verdict_still_holds(s, e, judged) ? verdicts[i - begin] : judge_collapse(s, e);
+      OpenMesh::HalfedgeHandle chosen;
+      for (int k = 0; k < v.n_sides && !chosen.is_valid(); ++k) {
+        const auto h = v.sides[k];
+        if (!collapse_topology_allows(s, h)) continue;
+        if (k == 0 ? v.first_near_input : collapse_stays_near_input(s, h)) chosen = h;
+      }
+      if (!chosen.is_valid()) continue;
+      collapse_edge(s, chosen);
+      ++collapses;
     }
-    if (!chosen.is_valid()) continue;
-    collapse_edge(s, chosen);
-    ++collapses;
   }
   return collapses;
 }

@@ -141,10 +141,11 @@ bool feature_vertex_normal(const remesh_ops::RemeshState& s, OpenMesh::VertexHan
   return true;
 }
 
-// Per-vertex and per-edge data of the start mesh: metric, reference normal (area-weighted
-// mean of the incident input triangles; the sectors' sum at a feature vertex), input triangle,
-// curve and corner.
-void initialise(remesh_ops::RemeshState& s, const TriangulatedMesh& start) {
+}  // namespace
+
+// The reference normal is the area-weighted mean of the incident input triangles, the
+// sectors' sum at a feature vertex.
+void remesh_ops::initialise_from_start(remesh_ops::RemeshState& s, const TriangulatedMesh& start) {
   TriMesh& m = s.mesh;
   for (auto e : m.edges()) {
     remesh_ops::EdgeData& d = s.ed(e);
@@ -185,8 +186,6 @@ void initialise(remesh_ops::RemeshState& s, const TriangulatedMesh& start) {
   }
 }
 
-}  // namespace
-
 RemeshResult remesh(const TriangulatedMesh& start, const ReferenceGeometry& reference,
                     const ControlSpace& cs, const RemeshParameters& params,
                     const std::function<bool(double)>& progress) {
@@ -203,7 +202,7 @@ RemeshResult remesh(TriangulatedMesh&& start, const ReferenceGeometry& reference
     throw std::invalid_argument("remesh: start mesh does not match its flags or reference");
   }
   remesh_ops::RemeshState s(start.mesh, reference, cs, params);
-  initialise(s, start);
+  remesh_ops::initialise_from_start(s, start);
   RemeshStats stats;
   auto report = [&](double fraction) {
     if (progress && !progress(fraction)) throw RemeshCancelled();

@@ -57,6 +57,9 @@ class RemeshState {
   double feature_chord_tolerance;  // absolute, see RemeshParameters
   // Set by the cleanup only: triangle_ok judges a folded input facet by the surface around it.
   bool folded_facets_tolerated = false;
+  // Large collapse queues are judged ahead in parallel batches (edge_collapse.cpp); false
+  // judges every collapse in turn, with the same result (tests compare the two).
+  bool judge_collapses_ahead = true;
   std::span<const Eigen::Vector3d> triangle_normals;  // ref.triangle_normals(), looked up often
   std::span<const Eigen::Vector3d> input_points;      // ref.input_points(): curve chains index it
   OpenMesh::VPropHandleT<VertexData> vdata;
@@ -131,6 +134,10 @@ bool for_each_moved_face(const RemeshState& s, OpenMesh::VertexHandle v, const E
   }
   return true;
 }
+
+// Per-vertex and per-edge data of the start mesh (remesh_loop.cpp): metric, reference normal,
+// input triangle, curve and corner. `start` is the mesh s edits, with its flags.
+void initialise_from_start(RemeshState& s, const TriangulatedMesh& start);
 
 std::size_t split_long_edges(RemeshState& s);
 std::size_t collapse_short_edges(RemeshState& s);
