@@ -6,6 +6,9 @@
 #include <string>
 #include <vector>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "acsmesh/input_error.hpp"
 #include "acsmesh/polygon_triangulation.hpp"
 #include "acsmesh/prepared_mesh.hpp"
@@ -50,6 +53,7 @@ void RemeshParameters::validate() const {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr int kInitGrain = 1024;  // vertices or edges per parallel task of the initialisation
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -147,42 +151,60 @@ bool feature_vertex_normal(const remesh_ops::RemeshState& s, OpenMesh::VertexHan
 // sectors' sum at a feature vertex.
 void remesh_ops::initialise_from_start(remesh_ops::RemeshState& s, const TriangulatedMesh& start) {
   TriMesh& m = s.mesh;
-  for (auto e : m.edges()) {
-    remesh_ops::EdgeData& d = s.ed(e);
-    d.flags = start.edge_flags[e.idx()] & (kEdgeBoundary | kEdgeSharp);
-    d.curve = d.flags != 0 ? s.ref.curve_of_input_edge(e) : kNoCurve;
-    if (d.curve == kNoCurve) d.flags = 0;  // a feature edge must belong to a curve
-  }
+  // Edges, then vertices, each from its own data and the reference alone: in parallel (on
+  // bunny_loop2 this was 0.27 s in one thread, most of it the metric at every vertex).
+  tbb::parallel_for(tbb::blocked_range<int>(0, static_cast<int>(m.n_edges()), kInitGrain),
+                    [&](const tbb::blocked_range<int>& r) {
+                      for (int i = r.begin(); i != r.end(); ++i) {
+                        const OpenMesh::EdgeHandle e(i);
+                        remesh_ops::EdgeData& d = s.ed(e);
+                        d.flags = start.edge_flags[i] & (kEdgeBoundary | kEdgeSharp);
+                        d.curve = d.flags != 0 ? s.ref.curve_of_input_edge(e) : kNoCurve;
+                        // A feature edge must belong to a curve.
+                        if (d.curve == kNoCurve) d.flags = 0;
+                      }
+                    });
+  // A feature vertex the curves do not know (should not happen) is held fixed, after its
+  // normal is found as for the vertex it was.
+  std::vector<char> held(m.n_vertices(), 0);
+  tbb::parallel_for(tbb::blocked_range<int>(0, static_cast<int>(m.n_vertices()), kInitGrain),
+                    [&](const tbb::blocked_range<int>& r) {
+                      for (int i = r.begin(); i != r.end(); ++i) {
+                        const OpenMesh::VertexHandle v(i);
+                        remesh_ops::VertexData& d = s.vd(v);
+                        const Eigen::Vector3d p = s.pos(v);
+                        d.tinv = s.tinv_at(p);
+                        Eigen::Vector3d n = Eigen::Vector3d::Zero();
+                        for (auto f : m.vf_range(v)) {
+                          auto it = m.cfv_iter(f);
+                          const Eigen::Vector3d a = s.pos(*it), b = s.pos(*++it), c = s.pos(*++it);
+                          n += (b - a).cross(c - a);
+                          if (d.triangle == kNoTriangle)
+                            d.triangle = static_cast<std::uint32_t>(f.idx());
+                        }
+                        d.normal = n.norm() > 0 ? Eigen::Vector3d(n.normalized())
+                                                : Eigen::Vector3d::UnitZ();
+                        d.corner = (start.vertex_flags[i] & kVertexCorner) != 0;
+                        d.curve = d.corner ? kNoCurve : s.ref.curve_of_input_vertex(v);
+                        if (d.curve != kNoCurve)
+                          d.segment = s.ref.project_to_curve(d.curve, p).segment;
+                        bool on_feature = false;
+                        for (auto e : m.ve_range(v)) on_feature |= s.ed(e).flags != 0;
+                        held[i] = on_feature && d.curve == kNoCurve;
+                      }
+                    });
+  // Crease and corner vertices: the sectors' normals, not the mean (feature_vertex_normal).
+  // Its searches share scratch, so in turn; they are few.
   std::vector<int> mark(m.n_faces(), -1);
   std::vector<OpenMesh::FaceHandle> queue;
   int next_key = 0;
   for (auto v : m.vertices()) {
     remesh_ops::VertexData& d = s.vd(v);
-    const Eigen::Vector3d p = s.pos(v);
-    d.tinv = s.tinv_at(p);
-    Eigen::Vector3d n = Eigen::Vector3d::Zero();
-    for (auto f : m.vf_range(v)) {
-      auto it = m.cfv_iter(f);
-      const Eigen::Vector3d a = s.pos(*it), b = s.pos(*++it), c = s.pos(*++it);
-      n += (b - a).cross(c - a);
-      if (d.triangle == kNoTriangle) d.triangle = static_cast<std::uint32_t>(f.idx());
-    }
-    d.normal = n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::UnitZ();
-    d.corner = (start.vertex_flags[v.idx()] & kVertexCorner) != 0;
-    d.curve = d.corner ? kNoCurve : s.ref.curve_of_input_vertex(v);
-    if (d.curve != kNoCurve) {
-      const CurveProjection c = s.ref.project_to_curve(d.curve, p);
-      d.segment = c.segment;
-    }
-    // Crease and corner vertices: the sectors' normals, not the mean (feature_vertex_normal).
     if (d.corner || d.curve != kNoCurve) {
       Eigen::Vector3d fn;
       if (feature_vertex_normal(s, v, next_key, mark, queue, fn)) d.normal = fn;
     }
-    // A feature vertex the curves do not know (should not happen) is held fixed.
-    bool on_feature = false;
-    for (auto e : m.ve_range(v)) on_feature |= s.ed(e).flags != 0;
-    if (on_feature && d.curve == kNoCurve) d.corner = true;
+    if (held[v.idx()]) d.corner = true;
   }
 }
 
