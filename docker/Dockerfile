@@ -31,6 +31,9 @@ COPY --from=build /src/build/bin/acsmesh-server /src/build/bin/acsmesh /usr/loca
 ENV ACSMESH_LISTEN=0.0.0.0:50051 \
     ACSMESH_STATE_DIR=/var/lib/acsmesh \
     ACSMESH_LOG_FORMAT=json
+# glibc's malloc asks for transparent huge pages on its large blocks: a remesh fills hundreds of
+# MB of fresh arrays, and 4 KiB page faults were ~11 % of bunny_loop2's time (docs/benchmarks.md).
+ENV GLIBC_TUNABLES=glibc.malloc.hugetlb=1
 # Session checkpoints (--state-dir): a volume, shared between replicas (docs/deployment.md).
 VOLUME ["/var/lib/acsmesh"]
 EXPOSE 50051

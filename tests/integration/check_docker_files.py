@@ -1,7 +1,8 @@
 """Static checks of docker/ (no Docker engine here): the Dockerfile's stages, the compose file
 and the nginx image. Prints one line per problem, then the runtime stage's packages as
-"runtime-packages: P..." and the health check command as "healthcheck: ARG..." for the caller
-to check against Debian and the built binaries. Exit 1 on any problem.
+"runtime-packages: P...", the health check command as "healthcheck: ARG..." and the image's
+GLIBC_TUNABLES as "glibc-tunables: T" for the caller to check against Debian and the built
+binaries. Exit 1 on any problem.
 Usage: check_docker_files.py REPO_ROOT
 """
 import json
@@ -73,6 +74,8 @@ need(state is not None, "ENV ACSMESH_STATE_DIR missing")
 vols = [json.loads(a) for op, a in runtime if op == "VOLUME"]
 need([state] in vols, f"state directory {state} is not a VOLUME ({vols})")
 need(env.get("ACSMESH_LISTEN", "").startswith("0.0.0.0:"), "must listen on all interfaces")
+need("glibc.malloc.hugetlb=1" in env.get("GLIBC_TUNABLES", "").split(":"),
+     "GLIBC_TUNABLES must ask malloc for huge pages (glibc.malloc.hugetlb=1)")
 port = env.get("ACSMESH_LISTEN", ":").rsplit(":", 1)[1]
 hc = [a for op, a in runtime if op == "HEALTHCHECK"]
 health = []
@@ -114,4 +117,5 @@ for p in problems:
     print("docker check:", p)
 print("runtime-packages:", " ".join(pkgs))
 print("healthcheck:", " ".join(health))
+print("glibc-tunables:", env.get("GLIBC_TUNABLES", ""))
 sys.exit(1 if problems else 0)

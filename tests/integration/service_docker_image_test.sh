@@ -44,8 +44,12 @@ done
 [ ${#unowned[@]} -eq 0 ] || echo "libraries outside the runtime stage: ${unowned[*]}"
 check "every library the binaries need comes from a runtime package" test ${#unowned[@]} -eq 0
 
-# The HEALTHCHECK command, pointed at a real server instead of the container's port.
-start_server
+# The HEALTHCHECK command, pointed at a real server instead of the container's port; the server
+# runs with the image's malloc tunable.
+tunables=$(sed -n 's/^glibc-tunables: //p' "$tmp/static.txt")
+GLIBC_TUNABLES=$tunables start_server
+tr '\0' '\n' <"/proc/$server_pid/environ" | grep -qx "GLIBC_TUNABLES=$tunables"
+check "the server runs with the image's GLIBC_TUNABLES ($tunables)" test $? -eq 0
 cmd=("${health[@]}")
 for k in "${!cmd[@]}"; do [[ ${cmd[$k]} == 127.0.0.1:* ]] && cmd[$k]=$addr; done
 cmd[0]=$bin
