@@ -17,6 +17,7 @@
 #include <tbb/parallel_sort.h>
 
 #include "acsmesh/prepared_mesh.hpp"
+#include "remesh/collapse_link_condition.hpp"
 #include "remesh/remesh_state.hpp"
 
 namespace acsmesh::remesh_ops {
@@ -124,9 +125,9 @@ double current_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h) {
 
 }  // namespace
 
-bool collapse_topology_allows(RemeshState& s, OpenMesh::HalfedgeHandle h) {
-  TriMesh& m = s.mesh;
-  if (!m.is_collapse_ok(h)) return false;
+bool collapse_topology_allows(const RemeshState& s, OpenMesh::HalfedgeHandle h) {
+  const TriMesh& m = s.mesh;
+  if (!collapse_keeps_manifold(m, h)) return false;
   const auto v0 = m.from_vertex_handle(h), v1 = m.to_vertex_handle(h);
   if (m.valence(v0) <= 3 && m.valence(v1) <= 3) return false;
   for (auto hh : {h, m.opposite_halfedge_handle(h)}) {
@@ -166,57 +167,60 @@ double collapse_threshold(const RemeshState& s, OpenMesh::EdgeHandle e) {
   return s.is_feature(e) ? s.p.collapse_length_boundary : s.p.collapse_length;
 }
 
-// What collapse_short_edges decides about an edge before the topology test: the sides that
-// pass every test but the link condition and the Hausdorff guard, better α first, and the
-// guard's answer for the first. It reads only the edge's ends and their one-rings.
-struct CollapseVerdict {
-  int n_sides = 0;  // 0: no collapse (also for an edge no longer short)
-  std::array<OpenMesh::HalfedgeHandle, 2> sides;
-  bool first_near_input = false;
-};
-
-CollapseVerdict judge_collapse(const RemeshState& s, OpenMesh::EdgeHandle e) {
+// The halfedge collapse_short_edges collapses for e now, invalid for none: the side with the
+// better α among those that pass every test (side 0 on a tie). The α is needed on both sides
+// to rank them; the link condition and the Hausdorff guard, the costly tests, run on the
+// better side first and on the other only when the better one fails them (every test only
+// rejects, so the choice is the same as testing both).
+OpenMesh::HalfedgeHandle choose_collapse(const RemeshState& s, OpenMesh::EdgeHandle e) {
   const TriMesh& m = s.mesh;
-  CollapseVerdict v;
-  if (m.status(e).deleted() || s.edge_length(e) >= collapse_threshold(s, e)) return v;
+  if (m.status(e).deleted() || s.edge_length(e) >= collapse_threshold(s, e)) {
+    return OpenMesh::HalfedgeHandle();
+  }
   // The current worst α only matters for a collapse below the quality floor: computed then.
   double before = std::numeric_limits<double>::quiet_NaN();
   auto quality_before = [&] {
     if (std::isnan(before)) before = current_quality(s, m.halfedge_handle(e, 0));
     return before;
   };
-  // The side with the better α among those that pass every test (side 0 on a tie). The α
-  // is needed on both sides to rank them; the link condition and the Hausdorff guard, the
-  // costly tests, run on the better side first and on the other only when the better one
-  // fails them (every test only rejects, so the choice is the same as testing both).
-  std::array<double, 2> quality{};
+  std::array<std::pair<OpenMesh::HalfedgeHandle, double>, 2> sides;
+  int n_sides = 0;
   for (int side = 0; side < 2; ++side) {
     const auto h = m.halfedge_handle(e, side);
     if (!collapse_features_allow(s, h)) continue;
     const double q = collapse_shape_quality(s, h);
     if (q < 0 || (q < s.p.min_quality && q <= quality_before())) continue;
-    v.sides[v.n_sides] = h;
-    quality[v.n_sides++] = q;
+    sides[n_sides++] = {h, q};
   }
-  if (v.n_sides == 2 && quality[1] > quality[0]) std::swap(v.sides[0], v.sides[1]);
-  if (v.n_sides > 0) v.first_near_input = collapse_stays_near_input(s, v.sides[0]);
-  return v;
+  if (n_sides == 2 && sides[1].second > sides[0].second) std::swap(sides[0], sides[1]);
+  for (int i = 0; i < n_sides; ++i) {
+    const auto h = sides[i].first;
+    if (collapse_topology_allows(s, h) && collapse_stays_near_input(s, h)) return h;
+  }
+  return OpenMesh::HalfedgeHandle();
 }
 
-// True when nothing judge_collapse read for e changed after `then`. Within the sweep only
+// True when nothing choose_collapse read for e changed after `then`. Within the sweep only
 // collapses change the mesh, and nothing moves: a collapse stamps its kept vertex and that
-// vertex's new ring, which holds every vertex whose ring or incident edges it edited. So the
-// rings e's verdict read are as they were while neither end of e carries a later stamp.
-bool verdict_still_holds(const RemeshState& s, OpenMesh::EdgeHandle e, ChangeStamps::Moment then) {
+// vertex's new ring, which holds every vertex whose ring, valence or incident edges it
+// edited. The choice reads the rings of e's ends and the valences of its triangles' apexes,
+// so it stands while none of these four vertices carries a later stamp.
+bool choice_still_holds(const RemeshState& s, OpenMesh::EdgeHandle e, ChangeStamps::Moment then) {
   const TriMesh& m = s.mesh;
-  const auto h = m.halfedge_handle(e, 0);
-  return s.stamps.unchanged_since(m.from_vertex_handle(h), then) &&
-         s.stamps.unchanged_since(m.to_vertex_handle(h), then);
+  for (int side = 0; side < 2; ++side) {
+    const auto h = m.halfedge_handle(e, side);
+    if (!s.stamps.unchanged_since(m.to_vertex_handle(h), then)) return false;
+    if (!m.is_boundary(h) &&
+        !s.stamps.unchanged_since(m.to_vertex_handle(m.next_halfedge_handle(h)), then)) {
+      return false;
+    }
+  }
+  return true;
 }
 
-// Queue entries judged together, in parallel, against the mesh as the batch starts. Batches
-// are small against a large mesh, so most verdicts still hold when their turn comes; below
-// kParallelQueue entries the queue is judged one by one.
+// Queue entries chosen for together, in parallel, against the mesh as the batch starts.
+// Batches are small against a large mesh, so most choices still hold when their turn comes;
+// below kParallelQueue entries every choice is made in turn.
 constexpr std::size_t kBatch = 2048;
 constexpr std::size_t kParallelQueue = 4 * kBatch;
 constexpr std::size_t kJudgeGrain = 64;
@@ -237,13 +241,12 @@ std::size_t collapse_short_edges(RemeshState& s) {
   }
   // The (length, index) pairs are distinct, so any sort gives the same order.
   tbb::parallel_sort(queue.begin(), queue.end());
-  // Shortest first, each edge against the mesh its predecessors left. The costly part of a
-  // decision (α of both sides, the Hausdorff guard) is judged ahead for a batch in parallel;
-  // a verdict whose edge's rings changed since is judged again, so the result is the one of
-  // judging every edge in turn, for any thread count. The link condition (OpenMesh's
-  // is_collapse_ok tags vertices as it goes) and the collapse itself stay sequential.
+  // Shortest first, each edge against the mesh its predecessors left. The collapses of a batch
+  // are chosen ahead in parallel against the mesh as the batch starts; in turn, a choice whose
+  // edge's surroundings changed since is made again, so the result is the one of choosing for
+  // every edge in turn, for any thread count. Only the collapses themselves are sequential.
   const bool ahead = s.judge_collapses_ahead && queue.size() >= kParallelQueue;
-  std::vector<CollapseVerdict> verdicts(ahead ? kBatch : 0);
+  std::vector<OpenMesh::HalfedgeHandle> choices(ahead ? kBatch : 0);
   std::size_t collapses = 0;
   for (std::size_t begin = 0; begin < queue.size(); begin += kBatch) {
     const std::size_t end = std::min(queue.size(), begin + kBatch);
@@ -252,22 +255,16 @@ std::size_t collapse_short_edges(RemeshState& s) {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end, kJudgeGrain),
                         [&](const tbb::blocked_range<std::size_t>& r) {
                           for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                            verdicts[i - begin] =
-                                judge_collapse(s, OpenMesh::EdgeHandle(queue[i].second));
+                            choices[i - begin] =
+                                choose_collapse(s, OpenMesh::EdgeHandle(queue[i].second));
                           }
                         });
     }
     for (std::size_t i = begin; i < end; ++i) {
       const OpenMesh::EdgeHandle e(queue[i].second);
       if (m.status(e).deleted()) continue;
-      const CollapseVerdict v =
-          ahead && verdict_still_holds(s, e, judged) ? verdicts[i - begin] : judge_collapse(s, e);
-      OpenMesh::HalfedgeHandle chosen;
-      for (int k = 0; k < v.n_sides && !chosen.is_valid(); ++k) {
-        const auto h = v.sides[k];
-        if (!collapse_topology_allows(s, h)) continue;
-        if (k == 0 ? v.first_near_input : collapse_stays_near_input(s, h)) chosen = h;
-      }
+      const OpenMesh::HalfedgeHandle chosen =
+          ahead && choice_still_holds(s, e, judged) ? choices[i - begin] : choose_collapse(s, e);
       if (!chosen.is_valid()) continue;
       collapse_edge(s, chosen);
       ++collapses;

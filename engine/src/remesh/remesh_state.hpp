@@ -57,8 +57,8 @@ class RemeshState {
   double feature_chord_tolerance;  // absolute, see RemeshParameters
   // Set by the cleanup only: triangle_ok judges a folded input facet by the surface around it.
   bool folded_facets_tolerated = false;
-  // Large collapse queues are judged ahead in parallel batches (edge_collapse.cpp); false
-  // judges every collapse in turn, with the same result (tests compare the two).
+  // Large collapse queues are chosen for ahead in parallel batches (edge_collapse.cpp); false
+  // makes every choice in turn, with the same result (tests compare the two).
   bool judge_collapses_ahead = true;
   std::span<const Eigen::Vector3d> triangle_normals;  // ref.triangle_normals(), looked up often
   std::span<const Eigen::Vector3d> input_points;      // ref.input_points(): curve chains index it
@@ -176,9 +176,10 @@ void split_edge(RemeshState& s, OpenMesh::EdgeHandle e, const Eigen::Vector3d& q
 // Collapse checks shared by collapse_short_edges and the cleanup (edge_collapse.cpp).
 // Whether removing from_vertex(h) into to_vertex(h) respects the features.
 bool collapse_features_allow(const RemeshState& s, OpenMesh::HalfedgeHandle h);
-// OpenMesh's link condition, and no two triangles left back to back (closed tetrahedron, or a
-// valence-3 vertex next to the edge on both sides): is_collapse_ok accepts those.
-bool collapse_topology_allows(RemeshState& s, OpenMesh::HalfedgeHandle h);
+// The link condition (collapse_keeps_manifold, OpenMesh's rules), and no two triangles left back
+// to back (closed tetrahedron, or a valence-3 vertex next to the edge on both sides), which
+// the link condition accepts.
+bool collapse_topology_allows(const RemeshState& s, OpenMesh::HalfedgeHandle h);
 // The worst α of the triangles once from_vertex(h) is moved to to_vertex(h)'s place, or −1 when
 // a guard fails; a new edge may be at most length_scale × the split length.
 double collapse_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h,
