@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "acsmesh/mesh_types.hpp"
+#include "mesh/growth_room.hpp"
 
 namespace acsmesh::remesh_ops {
 
@@ -20,6 +21,9 @@ class ChangeStamps {
     mesh_.add_property(changed_);
     mesh_.add_property(vertex_failed_);
     mesh_.add_property(edge_failed_);
+    give_new_property_room(mesh_, changed_);
+    give_new_property_room(mesh_, vertex_failed_);
+    give_new_property_room(mesh_, edge_failed_);
   }
   ChangeStamps(const ChangeStamps&) = delete;
   ChangeStamps& operator=(const ChangeStamps&) = delete;

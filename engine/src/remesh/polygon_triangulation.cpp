@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "acsmesh/triangle_quality.hpp"
+#include "mesh/growth_room.hpp"
 
 namespace acsmesh {
 namespace {
@@ -189,6 +190,7 @@ TriangulatedMesh triangulate_polygons(const PreparedMesh& prepared) {
     return !input.status(f).deleted() && input.valence(f) > 3;
   });
   if (all_triangles) {
+    reserve_growth_room(out.mesh, input.n_vertices(), input.n_edges(), input.n_faces());
     out.mesh.assign(input);
     return out;
   }
@@ -225,6 +227,7 @@ TriangulatedMesh triangulate_polygons(const PreparedMesh& prepared) {
     }
   }
   out.face_polygon.resize(work.n_faces());
+  reserve_growth_room(out.mesh, work.n_vertices(), work.n_edges(), work.n_faces());
   out.mesh.assign(work);
   out.edge_flags.resize(out.mesh.n_edges(), 0);  // diagonals are not features
   return out;

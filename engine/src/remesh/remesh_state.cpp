@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mesh/growth_room.hpp"
+
 namespace acsmesh::remesh_ops {
 
 RemeshState::RemeshState(TriMesh& m, const ReferenceGeometry& reference,
@@ -24,9 +26,15 @@ RemeshState::RemeshState(TriMesh& m, const ReferenceGeometry& reference,
   mesh.request_vertex_status();
   mesh.request_edge_status();
   mesh.request_face_status();
+  const bool had_face_normals = mesh.has_face_normals();
   mesh.request_face_normals();
+  if (!had_face_normals) give_new_property_room(mesh, mesh.face_normals_pph());
   mesh.add_property(vdata);
   mesh.add_property(edata);
+  // Room for the first sweep's splits (growth_room.hpp): the per-vertex data is the largest
+  // array of the start mesh.
+  give_new_property_room(mesh, vdata);
+  give_new_property_room(mesh, edata);
 }
 
 Eigen::Matrix3d RemeshState::tinv_at(const Eigen::Vector3d& q) const {
