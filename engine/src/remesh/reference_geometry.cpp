@@ -172,6 +172,10 @@ ReferenceGeometry::ReferenceGeometry(const PreparedMesh& prepared,
         });
   };
   std::vector<int> seed_layers;
+  // Room for the own fits added below (at most one a polygon; address space until written):
+  // growing the patches then reallocated bunny_loop2's 78 MB of them, old beside new, the
+  // pipeline's memory peak (488 -> 558 MB).
+  d.patches.reserve(nf);
   d.patches.resize(seeds.size());
   fit_all(0, seed_layers);
   const std::size_t grouped = seeds.size();
