@@ -9,7 +9,6 @@
 #include <cstddef>
 
 #include "acsmesh/mesh_types.hpp"
-#include "mesh/memory_advice.hpp"
 
 namespace acsmesh {
 
@@ -25,14 +24,14 @@ inline void reserve_growth_room(TriMesh& m, std::size_t nv, std::size_t ne, std:
 }
 
 // For a property just added (its values are still the defaults): releases its buffer, then
-// reserves one with room (huge pages advised), so that the two never coexist.
+// reserves one with room, so that the two never coexist.
 template <class Handle>
 void give_new_property_room(TriMesh& m, Handle h) {
   auto& data = m.property(h).data_vector();
   const std::size_t n = data.size();
   data.clear();
   data.shrink_to_fit();
-  reserve_large(data, with_growth_room(n));
+  data.reserve(with_growth_room(n));
   data.resize(n);
 }
 
