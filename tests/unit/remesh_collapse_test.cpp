@@ -1,8 +1,8 @@
-// Edge collapse on a large queue: the verdicts judged ahead in parallel batches must give the
-// mesh that judging every collapse in turn gives. A wavy plate with jittered vertices, much
-// finer than its control space, puts nearly every edge in the queue, in an order that mixes
-// far-apart edges (verdicts that still hold) with neighbours (verdicts a collapse made stale).
-// The read-only link condition those verdicts use must answer as OpenMesh's is_collapse_ok.
+// Edge collapse on a large queue: the choices made ahead in parallel batches must give the mesh
+// that choosing for every edge in turn gives. A wavy plate with jittered vertices, much finer
+// than its control space, puts nearly every edge in the queue, in an order that mixes far-apart
+// edges (choices that still hold) with neighbours (choices a collapse made stale). The
+// read-only link condition those choices use must answer as OpenMesh's is_collapse_ok.
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>

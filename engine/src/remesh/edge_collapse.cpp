@@ -223,7 +223,7 @@ bool choice_still_holds(const RemeshState& s, OpenMesh::EdgeHandle e, ChangeStam
 // below kParallelQueue entries every choice is made in turn.
 constexpr std::size_t kBatch = 2048;
 constexpr std::size_t kParallelQueue = 4 * kBatch;
-constexpr std::size_t kJudgeGrain = 64;
+constexpr std::size_t kChoiceGrain = 64;
 
 }  // namespace
 
@@ -252,7 +252,7 @@ std::size_t collapse_short_edges(RemeshState& s) {
     const std::size_t end = std::min(queue.size(), begin + kBatch);
     const ChangeStamps::Moment judged = s.stamps.now();
     if (ahead) {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end, kJudgeGrain),
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end, kChoiceGrain),
                         [&](const tbb::blocked_range<std::size_t>& r) {
                           for (std::size_t i = r.begin(); i != r.end(); ++i) {
                             choices[i - begin] =
