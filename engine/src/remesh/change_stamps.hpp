@@ -48,17 +48,17 @@ class ChangeStamps {
     for (auto w : mesh_.vv_range(v)) changed(w);
   }
 
-  // The clock now, for a later unchanged_since: a test computed ahead of its use is still
+  // The clock now, for a later edge_unchanged_since: a test computed ahead of its use is still
   // right while nothing it reads changed after this moment.
   struct Moment {
     std::uint32_t clock;
     std::uint32_t restarts;
   };
   Moment now() const { return {clock_, restarts_}; }
-  // True when v did not change after `then` (false across a restart, which forgets every
-  // stamp).
-  bool unchanged_since(OpenMesh::VertexHandle v, Moment then) const {
-    return then.restarts == restarts_ && stamp(v) <= then.clock;
+  // True when neither end of e nor an opposite vertex of its triangles changed after `then`
+  // (false across a restart, which forgets every stamp): the vertices edge_settled reads.
+  bool edge_unchanged_since(OpenMesh::EdgeHandle e, Moment then) const {
+    return then.restarts == restarts_ && !edge_changed_after(e, then.clock);
   }
 
   // A failed test of v that reads only v and its neighbours.
@@ -78,16 +78,7 @@ class ChangeStamps {
   void edge_retry(OpenMesh::EdgeHandle e) { mesh_.property(edge_failed_, e) = kNever; }
   bool edge_settled(OpenMesh::EdgeHandle e) const {
     const std::uint32_t failed = mesh_.property(edge_failed_, e);
-    if (failed == kNever) return false;
-    for (int side = 0; side < 2; ++side) {
-      const auto h = mesh_.halfedge_handle(e, side);
-      if (stamp(mesh_.to_vertex_handle(h)) > failed) return false;
-      if (!mesh_.is_boundary(h) &&
-          stamp(mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h))) > failed) {
-        return false;
-      }
-    }
-    return true;
+    return failed != kNever && !edge_changed_after(e, failed);
   }
 
  private:
@@ -102,6 +93,18 @@ class ChangeStamps {
     ++restarts_;
   }
   std::uint32_t stamp(OpenMesh::VertexHandle v) const { return mesh_.property(changed_, v); }
+  // Whether an end of e or an opposite vertex of its triangles carries a stamp after `clock`.
+  bool edge_changed_after(OpenMesh::EdgeHandle e, std::uint32_t clock) const {
+    for (int side = 0; side < 2; ++side) {
+      const auto h = mesh_.halfedge_handle(e, side);
+      if (stamp(mesh_.to_vertex_handle(h)) > clock) return true;
+      if (!mesh_.is_boundary(h) &&
+          stamp(mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h))) > clock) {
+        return true;
+      }
+    }
+    return false;
+  }
 
   TriMesh& mesh_;
   // 32 bits are plenty for a tick per split, collapse, flip or smoothing colour and keep the

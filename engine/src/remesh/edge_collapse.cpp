@@ -200,24 +200,6 @@ OpenMesh::HalfedgeHandle choose_collapse(const RemeshState& s, OpenMesh::EdgeHan
   return OpenMesh::HalfedgeHandle();
 }
 
-// True when nothing choose_collapse read for e changed after `then`. Within the sweep only
-// collapses change the mesh, and nothing moves: a collapse stamps its kept vertex and that
-// vertex's new ring, which holds every vertex whose ring, valence or incident edges it
-// edited. The choice reads the rings of e's ends and the valences of its triangles' apexes,
-// so it stands while none of these four vertices carries a later stamp.
-bool choice_still_holds(const RemeshState& s, OpenMesh::EdgeHandle e, ChangeStamps::Moment then) {
-  const TriMesh& m = s.mesh;
-  for (int side = 0; side < 2; ++side) {
-    const auto h = m.halfedge_handle(e, side);
-    if (!s.stamps.unchanged_since(m.to_vertex_handle(h), then)) return false;
-    if (!m.is_boundary(h) &&
-        !s.stamps.unchanged_since(m.to_vertex_handle(m.next_halfedge_handle(h)), then)) {
-      return false;
-    }
-  }
-  return true;
-}
-
 // Queue entries chosen for together, in parallel, against the mesh as the batch starts.
 // Batches are small against a large mesh, so most choices still hold when their turn comes;
 // below kParallelQueue entries every choice is made in turn.
@@ -245,6 +227,10 @@ std::size_t collapse_short_edges(RemeshState& s) {
   // are chosen ahead in parallel against the mesh as the batch starts; in turn, a choice whose
   // edge's surroundings changed since is made again, so the result is the one of choosing for
   // every edge in turn, for any thread count. Only the collapses themselves are sequential.
+  // Within the sweep only collapses change the mesh, and nothing moves: a collapse stamps its
+  // kept vertex and that vertex's new ring, which holds every vertex whose ring, valence or
+  // incident edges it edited. A choice reads the rings of the edge's ends and the valences of
+  // its triangles' apexes, so it stands while none of these four vertices carries a later stamp.
   const bool ahead = s.judge_collapses_ahead && queue.size() >= kParallelQueue;
   std::vector<OpenMesh::HalfedgeHandle> choices(ahead ? kBatch : 0);
   std::size_t collapses = 0;
@@ -263,8 +249,9 @@ std::size_t collapse_short_edges(RemeshState& s) {
     for (std::size_t i = begin; i < end; ++i) {
       const OpenMesh::EdgeHandle e(queue[i].second);
       if (m.status(e).deleted()) continue;
-      const OpenMesh::HalfedgeHandle chosen =
-          ahead && choice_still_holds(s, e, judged) ? choices[i - begin] : choose_collapse(s, e);
+      const OpenMesh::HalfedgeHandle chosen = ahead && s.stamps.edge_unchanged_since(e, judged)
+                                                  ? choices[i - begin]
+                                                  : choose_collapse(s, e);
       if (!chosen.is_valid()) continue;
       collapse_edge(s, chosen);
       ++collapses;
