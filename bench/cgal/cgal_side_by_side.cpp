@@ -144,7 +144,10 @@ int main(int argc, char** argv) {
   }
   const std::size_t target = ours.outcome.result.mesh.n_faces();
 
-  const acsmesh::TriangulatedMesh input = acsmesh::triangulate_polygons(ours.prepared);
+  acsmesh::PrepOptions po;
+  po.sharp_angle_degrees = p.sharp_angle_degrees;
+  const acsmesh::TriangulatedMesh input =
+      acsmesh::triangulate_polygons(acsmesh::prepare_mesh(std::move(soup), po));
   // Equilateral triangles of edge L cover √3/4·L² each; one correction run if the count is off
   // by more than 10 % (only the final run is timed and reported).
   double edge = std::sqrt(4.0 * area(input.mesh) / (std::sqrt(3.0) * static_cast<double>(target)));
@@ -162,7 +165,7 @@ int main(int argc, char** argv) {
       "%s: %zu input faces; acsmesh (hausdorff %g·D, %d threads) then CGAL 5.5 "
       "isotropic_remeshing (%u iterations, target edge %.4g, %zu feature edges "
       "protected)\n",
-      file.c_str(), ours.prepared.mesh.n_faces(), p.hausdorff, p.threads, iterations, cgal.edge,
+      file.c_str(), ours.input.faces, p.hausdorff, p.threads, iterations, cgal.edge,
       protected_edges);
   print_row("acsmesh", ours_seconds, ours.outcome.quality);
   print_row("CGAL", cgal.seconds, cq);

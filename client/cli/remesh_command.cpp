@@ -73,8 +73,8 @@ int run_remesh(RemeshArgs& args) {
   write_mesh_file(args.output, to_soup(out.outcome.result.mesh));
   const TriMesh& mesh = out.outcome.result.mesh;
   std::printf("remeshed %s: %zu vertices, %zu faces -> %zu vertices, %zu triangles -> %s\n",
-              args.input.c_str(), out.prepared.mesh.n_vertices(), out.prepared.mesh.n_faces(),
-              mesh.n_vertices(), mesh.n_faces(), args.output.c_str());
+              args.input.c_str(), out.input.vertices, out.input.faces, mesh.n_vertices(),
+              mesh.n_faces(), args.output.c_str());
   if (!args.quiet) {
     if (args.p.measure_quality) std::fputs(to_text(out.outcome.quality).c_str(), stdout);
   }

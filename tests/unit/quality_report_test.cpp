@@ -11,6 +11,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "acsmesh/triangle_bvh.hpp"
 #include "acsmesh/triangle_quality.hpp"
 #include "acsmesh/uniform_grid_control_space.hpp"
 #include "surface_meshes.hpp"
@@ -232,6 +233,24 @@ TEST(QualityReport, SameFiguresForAnyThreadCount) {
   other.seed = 2;
   EXPECT_NE(measure_quality(result, input, nullptr, other).mean_distance_forward,
             many.mean_distance_forward);
+}
+
+// The pipeline measures against its reference's BVH of the input rather than a mesh triangulated
+// again: the figures must be those of the mesh.
+TEST(QualityReport, AnInputGivenAsItsBvhGivesTheFiguresOfItsMesh) {
+  const TriMesh input = to_trimesh(testing::icosphere(1.0, 3, 0.2));
+  const TriMesh result = to_trimesh(testing::icosphere(1.01, 2, 0.3));
+  const QualityReport from_mesh = measure_quality(result, input, nullptr, few_samples());
+  const QualityReport from_bvh =
+      measure_quality(result, TriangleBvh(input), nullptr, few_samples());
+  EXPECT_GT(from_mesh.hausdorff_backward, 0.0);
+  EXPECT_EQ(from_bvh.hausdorff_forward, from_mesh.hausdorff_forward);
+  EXPECT_EQ(from_bvh.hausdorff_backward, from_mesh.hausdorff_backward);
+  EXPECT_EQ(from_bvh.mean_distance_forward, from_mesh.mean_distance_forward);
+  EXPECT_EQ(from_bvh.mean_distance_backward, from_mesh.mean_distance_backward);
+  EXPECT_EQ(from_bvh.samples_backward, from_mesh.samples_backward);
+  EXPECT_EQ(from_bvh.diagonal, from_mesh.diagonal);
+  EXPECT_EQ(from_bvh.inverted_triangles, from_mesh.inverted_triangles);
 }
 
 TEST(QualityReport, ProgressRisesToOneAndMayStopTheSampling) {

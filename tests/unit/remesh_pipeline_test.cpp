@@ -1,5 +1,6 @@
 // The pipeline's progress reports and cancellation: stages in order, and a stop answered in the
 // quality stage ends the run within the distance sampling (the service's cancelled Remesh).
+// Its report, made after the prepared mesh is freed, is the one measured against that mesh.
 
 #include "acsmesh/remesh_pipeline.hpp"
 
@@ -8,6 +9,10 @@
 #include <algorithm>
 #include <vector>
 
+#include "acsmesh/mesh_io.hpp"
+#include "acsmesh/polygon_triangulation.hpp"
+#include "acsmesh/prepared_mesh.hpp"
+#include "prep_test_support.hpp"
 #include "surface_meshes.hpp"
 
 namespace acsmesh {
@@ -48,6 +53,43 @@ TEST(RemeshPipeline, CancelInTheQualityStageStopsTheSampling) {
                                    }),
                RemeshCancelled);
   EXPECT_EQ(quality_reports, 3u);  // asked once at the stage start, then between blocks
+}
+
+// The pipeline frees the prepared mesh before remeshing and measures against its reference's
+// triangles: the report must be the one measured against the input triangulated again, and the
+// feature and input counts those of the prepared mesh.
+TEST(RemeshPipeline, TheReportIsTheOneAgainstTheTriangulatedInput) {
+  const PolygonSoup soup = read_mesh_file(testing::data_path("fandisk.off"));
+  PipelineParameters p;
+  p.hausdorff = 2e-3;
+  p.quality.hausdorff_samples = 50000;
+  const PipelineOutput out = run_remesh_pipeline(soup, p);
+
+  PrepOptions po;
+  po.sharp_angle_degrees = p.sharp_angle_degrees;
+  const PreparedMesh prepared = prepare_mesh(soup, po);
+  EXPECT_EQ(out.input.vertices, prepared.mesh.n_vertices());
+  EXPECT_EQ(out.input.faces, prepared.mesh.n_faces());
+  EXPECT_EQ(out.input.diagonal, prepared.diagonal);
+
+  const TriangulatedMesh input = triangulate_polygons(prepared);
+  const QualityReport again =
+      measure_quality(out.outcome.result.mesh, input.mesh, out.control_space.get(), p.quality);
+  const QualityReport& q = out.outcome.quality;
+  EXPECT_GT(q.hausdorff_backward, 0.0);
+  EXPECT_EQ(q.hausdorff_forward, again.hausdorff_forward);
+  EXPECT_EQ(q.hausdorff_backward, again.hausdorff_backward);
+  EXPECT_EQ(q.mean_distance_backward, again.mean_distance_backward);
+  EXPECT_EQ(q.samples_backward, again.samples_backward);
+  EXPECT_EQ(q.inverted_triangles, again.inverted_triangles);
+
+  std::size_t sharp = 0, corners = 0;
+  for (auto e : prepared.mesh.edges()) sharp += prepared.is_feature_edge(e);
+  for (auto v : prepared.mesh.vertices()) corners += prepared.is_corner(v);
+  EXPECT_GT(corners, 0u);
+  EXPECT_EQ(q.sharp_edges_input, sharp);
+  EXPECT_EQ(q.corners_input, corners);
+  EXPECT_EQ(q.corners_kept, corners);  // fandisk keeps every corner (an aim of the remesh)
 }
 
 }  // namespace

@@ -76,6 +76,11 @@ struct QualityReport {
 QualityReport measure_quality(const TriMesh& result, const TriMesh& input,
                               const ControlSpace* control_space,
                               const QualityOptions& options = {});
+// The same with the input's triangles already in a BVH (the reference geometry's): the
+// figures are those of measuring against the TriMesh those triangles came from.
+QualityReport measure_quality(const TriMesh& result, const TriangleBvh& input,
+                              const ControlSpace* control_space,
+                              const QualityOptions& options = {});
 
 // The report as a JSON object (keys in docs/quality.md).
 std::string to_json(const QualityReport& report, int indent = 2);
@@ -117,6 +122,10 @@ struct SampledDistance {
 // on_progress (if set) gets the share done after each block of samples, on the calling thread.
 SampledDistance sampled_distance(const TriMesh& from, const TriangleBvh& to, std::size_t samples,
                                  std::uint64_t seed,
+                                 const std::function<void(double)>& on_progress = {});
+// The same from the triangles of a BVH (from.points() and its triangles, in their order).
+SampledDistance sampled_distance(const TriangleBvh& from, const TriangleBvh& to,
+                                 std::size_t samples, std::uint64_t seed,
                                  const std::function<void(double)>& on_progress = {});
 
 }  // namespace acsmesh

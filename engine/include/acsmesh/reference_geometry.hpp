@@ -22,6 +22,7 @@ namespace acsmesh {
 class ControlSpace;
 struct PreparedMesh;
 struct TriangulatedMesh;
+class TriangleBvh;
 
 struct ReferenceOptions {
   // Patch fit error allowed, in metric length units along the fit normal (the authors' 0.15).
@@ -100,6 +101,8 @@ class ReferenceGeometry {
   // The chain of input vertex indices of a curve (closed curves repeat the first at the end).
   const std::vector<std::uint32_t>& curve_vertices(std::uint32_t curve) const;
   std::uint32_t triangle_count() const;
+  // The input triangles (the triangulated mesh's, in its face and corner order) in a BVH.
+  const TriangleBvh& input_triangles() const;
   // Unit normal of input triangle t.
   Eigen::Vector3d triangle_normal(std::uint32_t t) const;
   // All unit triangle normals, indexed by triangle (for callers that test them in inner loops).

@@ -85,8 +85,16 @@ struct RemeshOutcome {
   QualityReport quality;  // empty unless measure_quality; its stage_seconds are filled always
 };
 
+// The prepared input's counts. The pipeline frees the prepared polygon mesh once the reference
+// geometry is built (on bunny_loop2 ~120 MB under the remesh's memory peak); callers that need
+// the mesh itself prepare it with prepare_mesh.
+struct InputSummary {
+  std::size_t vertices = 0, faces = 0;
+  double diagonal = 0.0;
+};
+
 struct PipelineOutput {
-  PreparedMesh prepared;
+  InputSummary input;
   std::unique_ptr<ControlSpace> control_space;
   RemeshOutcome outcome;
 };

@@ -62,6 +62,7 @@ class TriangleBvh {
   const std::array<std::uint32_t, 3>& triangle(std::size_t t) const { return triangles_[t]; }
   // Point i.
   const Eigen::Vector3d& point(std::size_t i) const { return points_[i]; }
+  std::span<const Eigen::Vector3d> points() const { return points_; }
   // Number of points.
   std::size_t point_count() const { return points_.size(); }
   // Face index in the source TriMesh of triangle t (t itself for the vector constructor).

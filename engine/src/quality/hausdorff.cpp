@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <span>
 
 #include "acsmesh/quality_report.hpp"
 
@@ -34,28 +35,19 @@ struct Partial {
   double max = 0, sum = 0;
 };
 
-}  // namespace
-
-SampledDistance sampled_distance(const TriMesh& from, const TriangleBvh& to, std::size_t samples,
-                                 std::uint64_t seed,
-                                 const std::function<void(double)>& on_progress) {
-  std::vector<Eigen::Vector3d> vertices;
-  vertices.reserve(from.n_vertices());
-  for (auto v : from.vertices()) vertices.push_back(to_eigen(from.point(v)));
-  std::vector<std::array<Eigen::Vector3d, 3>> triangles;
+// The sampling itself, over `vertices` and `triangle_count` triangles whose corners
+// corners_of(t) gives (three points).
+template <typename CornersOf>
+SampledDistance sample_distance(std::span<const Eigen::Vector3d> vertices,
+                                std::size_t triangle_count, const CornersOf& corners_of,
+                                const TriangleBvh& to, std::size_t samples, std::uint64_t seed,
+                                const std::function<void(double)>& on_progress) {
   std::vector<double> cumulative_area;  // inclusive prefix sums
-  triangles.reserve(from.n_faces());
-  cumulative_area.reserve(from.n_faces());
+  cumulative_area.reserve(triangle_count);
   double area = 0;
-  for (auto f : from.faces()) {
-    std::array<Eigen::Vector3d, 3> c;
-    int k = 0;
-    for (auto v : from.fv_range(f)) {
-      if (k < 3) c[k] = to_eigen(from.point(v));
-      ++k;
-    }
+  for (std::size_t t = 0; t < triangle_count; ++t) {
+    const std::array<Eigen::Vector3d, 3> c = corners_of(t);
     area += 0.5 * (c[1] - c[0]).cross(c[2] - c[0]).norm();
-    triangles.push_back(c);
     cumulative_area.push_back(area);
   }
   if (!(area > 0) || !std::isfinite(area)) samples = 0;  // nowhere to put random points
@@ -85,10 +77,10 @@ SampledDistance sampled_distance(const TriMesh& from, const TriangleBvh& to, std
           const double target = unit(rng) * area;
           std::size_t t = std::upper_bound(cumulative_area.begin(), cumulative_area.end(), target) -
                           cumulative_area.begin();
-          t = std::min(t, triangles.size() - 1);
+          t = std::min(t, triangle_count - 1);
           // Uniform in the triangle: s = √r1 spreads the points evenly.
           const double s = std::sqrt(unit(rng)), r2 = unit(rng);
-          const auto& tri = triangles[t];
+          const std::array<Eigen::Vector3d, 3> tri = corners_of(t);
           add((1 - s) * tri[0] + s * (1 - r2) * tri[1] + s * r2 * tri[2]);
         }
       } else {
@@ -112,6 +104,41 @@ SampledDistance sampled_distance(const TriMesh& from, const TriangleBvh& to, std
   }
   out.mean = sum / static_cast<double>(out.samples);
   return out;
+}
+
+}  // namespace
+
+SampledDistance sampled_distance(const TriMesh& from, const TriangleBvh& to, std::size_t samples,
+                                 std::uint64_t seed,
+                                 const std::function<void(double)>& on_progress) {
+  std::vector<Eigen::Vector3d> vertices;
+  vertices.reserve(from.n_vertices());
+  for (auto v : from.vertices()) vertices.push_back(to_eigen(from.point(v)));
+  std::vector<std::array<Eigen::Vector3d, 3>> triangles;
+  triangles.reserve(from.n_faces());
+  for (auto f : from.faces()) {
+    std::array<Eigen::Vector3d, 3> c;
+    int k = 0;
+    for (auto v : from.fv_range(f)) {
+      if (k < 3) c[k] = to_eigen(from.point(v));
+      ++k;
+    }
+    triangles.push_back(c);
+  }
+  return sample_distance(
+      vertices, triangles.size(), [&](std::size_t t) { return triangles[t]; }, to, samples, seed,
+      on_progress);
+}
+
+SampledDistance sampled_distance(const TriangleBvh& from, const TriangleBvh& to,
+                                 std::size_t samples, std::uint64_t seed,
+                                 const std::function<void(double)>& on_progress) {
+  const auto corners_of = [&](std::size_t t) {
+    const std::array<std::uint32_t, 3>& i = from.triangle(t);
+    return std::array<Eigen::Vector3d, 3>{from.point(i[0]), from.point(i[1]), from.point(i[2])};
+  };
+  return sample_distance(from.points(), from.triangle_count(), corners_of, to, samples, seed,
+                         on_progress);
 }
 
 }  // namespace acsmesh

@@ -83,14 +83,17 @@ std::size_t count_inverted(const TriMesh& result, const TriangleBvh& input) {
       std::plus<>());
 }
 
-}  // namespace
+// Samples the input (all its vertices and random points) against the result's BVH.
+using InputSampler = std::function<SampledDistance(
+    const TriangleBvh& result_bvh, std::uint64_t seed, const std::function<void(double)>&)>;
 
-QualityReport measure_quality(const TriMesh& result, const TriMesh& input,
+// The report against an input given as its BVH, its box and its sampler.
+QualityReport measure_against(const TriMesh& result, const TriangleBvh& input_bvh,
+                              const Eigen::AlignedBox3d& box, const InputSampler& sample_input,
                               const ControlSpace* control_space, const QualityOptions& options) {
   QualityReport r;
   fill_topology(result, r);
 
-  const TriangleBvh input_bvh(input);
   r.inverted_triangles = count_inverted(result, input_bvh);
 
   if (control_space) {
@@ -123,7 +126,6 @@ QualityReport measure_quality(const TriMesh& result, const TriMesh& input,
   r.min_angle_degrees = angles.min_degrees;
   r.share_angles_below_30 = angles.share_below_30;
 
-  const Eigen::AlignedBox3d box = bounding_box(input);
   r.diagonal = box.isEmpty() ? 0.0 : box.diagonal().norm();
   const double scale = r.diagonal > 0 ? 1.0 / r.diagonal : 1.0;
   const TriangleBvh result_bvh(result);
@@ -136,8 +138,7 @@ QualityReport measure_quality(const TriMesh& result, const TriMesh& input,
   const SampledDistance forward =
       sampled_distance(result, input_bvh, options.hausdorff_samples, options.seed, half(0.0));
   const SampledDistance backward =
-      sampled_distance(input, result_bvh, options.hausdorff_samples,
-                       options.seed ^ 0x5bd1e9955bd1e995ULL, half(0.5));
+      sample_input(result_bvh, options.seed ^ 0x5bd1e9955bd1e995ULL, half(0.5));
   r.hausdorff_forward = forward.max * scale;
   r.hausdorff_backward = backward.max * scale;
   r.hausdorff = std::max(r.hausdorff_forward, r.hausdorff_backward);
@@ -146,6 +147,29 @@ QualityReport measure_quality(const TriMesh& result, const TriMesh& input,
   r.samples_forward = forward.samples;
   r.samples_backward = backward.samples;
   return r;
+}
+
+}  // namespace
+
+QualityReport measure_quality(const TriMesh& result, const TriMesh& input,
+                              const ControlSpace* control_space, const QualityOptions& options) {
+  const auto sample_input = [&](const TriangleBvh& to, std::uint64_t seed,
+                                const std::function<void(double)>& progress) {
+    return sampled_distance(input, to, options.hausdorff_samples, seed, progress);
+  };
+  return measure_against(result, TriangleBvh(input), bounding_box(input), sample_input,
+                         control_space, options);
+}
+
+QualityReport measure_quality(const TriMesh& result, const TriangleBvh& input,
+                              const ControlSpace* control_space, const QualityOptions& options) {
+  Eigen::AlignedBox3d box;
+  for (const Eigen::Vector3d& p : input.points()) box.extend(p);
+  const auto sample_input = [&](const TriangleBvh& to, std::uint64_t seed,
+                                const std::function<void(double)>& progress) {
+    return sampled_distance(input, to, options.hausdorff_samples, seed, progress);
+  };
+  return measure_against(result, input, box, sample_input, control_space, options);
 }
 
 }  // namespace acsmesh

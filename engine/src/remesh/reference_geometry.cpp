@@ -226,6 +226,9 @@ const std::vector<std::uint32_t>& ReferenceGeometry::curve_vertices(std::uint32_
 std::uint32_t ReferenceGeometry::triangle_count() const {
   return static_cast<std::uint32_t>(d_->triangles.size());
 }
+const TriangleBvh& ReferenceGeometry::input_triangles() const {
+  return *d_->bvh;
+}
 Eigen::Vector3d ReferenceGeometry::triangle_normal(std::uint32_t t) const {
   return d_->triangle_normals.at(t);
 }

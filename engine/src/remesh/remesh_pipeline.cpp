@@ -63,28 +63,50 @@ std::optional<tbb::global_control> thread_limit(int threads) {
                                             static_cast<std::size_t>(threads));
 }
 
+// What the quality report's feature counts need of the input: its feature edges and the
+// places of its corners.
+struct InputFeatures {
+  std::size_t sharp_edges = 0;
+  std::vector<std::array<double, 3>> corners;  // one entry per corner vertex
+};
+
+std::array<double, 3> point_key(const OpenMesh::Vec3d& p) {
+  return {p[0], p[1], p[2]};
+}
+
+InputFeatures input_features(const PreparedMesh& prepared) {
+  InputFeatures f;
+  for (auto e : prepared.mesh.edges()) f.sharp_edges += prepared.is_feature_edge(e);
+  for (auto v : prepared.mesh.vertices()) {
+    if (prepared.is_corner(v)) f.corners.push_back(point_key(prepared.mesh.point(v)));
+  }
+  return f;
+}
+
 // Feature counts of the quality report: input feature edges and corners, output feature edges,
 // and the input corners found at exactly the same place among the output's corners.
-void count_features(const PreparedMesh& prepared, const RemeshResult& result,
-                    QualityReport& report) {
-  auto key = [](const OpenMesh::Vec3d& p) { return std::array<double, 3>{p[0], p[1], p[2]}; };
+void count_features(const InputFeatures& input, const RemeshResult& result, QualityReport& report) {
   std::set<std::array<double, 3>> output_corners;
   for (auto v : result.mesh.vertices()) {
     if (result.vertex_flags[v.idx()] & kVertexCorner)
-      output_corners.insert(key(result.mesh.point(v)));
+      output_corners.insert(point_key(result.mesh.point(v)));
   }
-  report.sharp_edges_input = report.sharp_edges_output_kept = 0;
-  report.corners_input = report.corners_kept = 0;
-  for (auto e : prepared.mesh.edges()) report.sharp_edges_input += prepared.is_feature_edge(e);
+  report.sharp_edges_input = input.sharp_edges;
+  report.sharp_edges_output_kept = 0;
   for (std::uint8_t f : result.edge_flags) {
     report.sharp_edges_output_kept += (f & (kEdgeBoundary | kEdgeSharp)) != 0;
   }
-  for (auto v : prepared.mesh.vertices()) {
-    if (!prepared.is_corner(v)) continue;
-    ++report.corners_input;
-    report.corners_kept += output_corners.count(key(prepared.mesh.point(v)));
-  }
+  report.corners_input = input.corners.size();
+  report.corners_kept = 0;
+  for (const auto& c : input.corners) report.corners_kept += output_corners.count(c);
 }
+
+// The stages from triangulation on. done_with_prepared is called once nothing reads prepared
+// any more (the reference geometry is built); the pipeline frees the mesh there.
+RemeshOutcome remesh_stages(const PreparedMesh& prepared,
+                            const std::function<void()>& done_with_prepared,
+                            const ControlSpace& control_space, const PipelineParameters& p,
+                            const PipelineProgress& progress);
 
 }  // namespace
 
@@ -174,6 +196,16 @@ RemeshOutcome remesh_with_control_space(const PreparedMesh& prepared,
                                         const ControlSpace& control_space,
                                         const PipelineParameters& p,
                                         const PipelineProgress& progress) {
+  return remesh_stages(
+      prepared, [] {}, control_space, p, progress);
+}
+
+namespace {
+
+RemeshOutcome remesh_stages(const PreparedMesh& prepared,
+                            const std::function<void()>& done_with_prepared,
+                            const ControlSpace& control_space, const PipelineParameters& p,
+                            const PipelineProgress& progress) {
   p.validate();
   const auto limit = thread_limit(p.threads);
   const StageReporter reporter(progress);
@@ -182,6 +214,7 @@ RemeshOutcome remesh_with_control_space(const PreparedMesh& prepared,
   reporter.report(PipelineStage::kTriangulate, 0.0);
   release_free_heap_pages();
   std::optional<ReferenceGeometry> reference;
+  InputFeatures features;
   {
     // Scoped: the remesh edits the start mesh itself, and the mesh it leaves is dropped here.
     // (OpenMesh meshes cannot be moved, std::move copies them, so no copy is kept beside it.)
@@ -193,21 +226,20 @@ RemeshOutcome remesh_with_control_space(const PreparedMesh& prepared,
     reporter.report(PipelineStage::kReference, 0.0);
     reference.emplace(prepared, start, control_space);
     out.quality.stage_seconds.emplace_back(to_string(PipelineStage::kReference), seconds_since(t0));
-    release_free_heap_pages();
-
-    t0 = Clock::now();
     RemeshParameters rp = p.remesh;
     if (p.hausdorff > 0.0) {
       rp.hausdorff_tolerance = kToleranceShare * p.hausdorff * prepared.diagonal;
     }
+    features = input_features(prepared);
+    done_with_prepared();  // prepared is not read from here on
+    release_free_heap_pages();
+
+    t0 = Clock::now();
     out.result = remesh(std::move(start), *reference, control_space, rp, [&](double fraction) {
       return !progress || progress(PipelineStage::kRemesh, fraction);
     });
   }
   out.quality.stage_seconds.emplace_back(to_string(PipelineStage::kRemesh), seconds_since(t0));
-  // Nothing after the remesh reads the reference: free it before the quality report builds
-  // its own BVH of the input, so that the two never coexist.
-  reference.reset();
 
   if (p.measure_quality) {
     t0 = Clock::now();
@@ -215,16 +247,18 @@ RemeshOutcome remesh_with_control_space(const PreparedMesh& prepared,
     StageTimes times = std::move(out.quality.stage_seconds);
     QualityOptions quality = p.quality;  // a cancelled call stops within the sampling too
     quality.on_progress = [&](double f) { reporter.report(PipelineStage::kQuality, f); };
-    // The report compares with the triangulated input, which the remesh has edited: triangulate
-    // again (deterministic, the same mesh) rather than keep a copy through the remesh.
-    const TriangulatedMesh input = triangulate_polygons(prepared);
-    out.quality = measure_quality(out.result.mesh, input.mesh, &control_space, quality);
-    count_features(prepared, out.result, out.quality);
+    // The report compares with the triangulated input, which the remesh has edited; the
+    // reference holds its triangles, in its order, already in a BVH.
+    out.quality =
+        measure_quality(out.result.mesh, reference->input_triangles(), &control_space, quality);
+    count_features(features, out.result, out.quality);
     out.quality.stage_seconds = std::move(times);
     out.quality.stage_seconds.emplace_back(to_string(PipelineStage::kQuality), seconds_since(t0));
   }
   return out;
 }
+
+}  // namespace
 
 PipelineOutput run_remesh_pipeline(PolygonSoup soup, const PipelineParameters& p,
                                    const PipelineProgress& progress) {
@@ -236,11 +270,15 @@ PipelineOutput run_remesh_pipeline(PolygonSoup soup, const PipelineParameters& p
   reporter.report(PipelineStage::kPrepare, 0.0);
   PrepOptions po;
   po.sharp_angle_degrees = p.sharp_angle_degrees;
-  out.prepared = prepare_mesh(std::move(soup), po);
+  // On the heap, so that it can be freed part-way (new T(f()) builds it in place: OpenMesh
+  // meshes cannot be moved, a move copies them).
+  std::unique_ptr<PreparedMesh> prepared(new PreparedMesh(prepare_mesh(std::move(soup), po)));
+  out.input = {prepared->mesh.n_vertices(), prepared->mesh.n_faces(), prepared->diagonal};
   times.emplace_back(to_string(PipelineStage::kPrepare), seconds_since(t0));
   reporter.report(PipelineStage::kSources, 0.0);
-  out.control_space = build_control_space(out.prepared, p, &times);
-  out.outcome = remesh_with_control_space(out.prepared, *out.control_space, p, progress);
+  out.control_space = build_control_space(*prepared, p, &times);
+  out.outcome = remesh_stages(
+      *prepared, [&] { prepared.reset(); }, *out.control_space, p, progress);
   StageTimes& later = out.outcome.quality.stage_seconds;
   times.insert(times.end(), later.begin(), later.end());
   later = std::move(times);
