@@ -50,9 +50,10 @@ TEST(RemeshReference, NeighbouringPolygonsShareAPatch) {
   auto p = testing::uniform_pipeline(testing::icosphere(1.0, 4), 0.1);
   const ReferenceGeometry& ref = *p.reference;
   const std::size_t polygons = p.prepared.mesh.n_faces();
-  // A seed claims at most its three edge neighbours, and the greedy order leaves some alone.
-  EXPECT_GE(ref.stats().patches, polygons / 4);
-  EXPECT_LT(ref.stats().patches, polygons / 2);
+  // A seed claims at most the nine triangles one and two edges away, and the greedy order
+  // leaves some of them to others.
+  EXPECT_GE(ref.stats().patches, polygons / 10);
+  EXPECT_LT(ref.stats().patches, polygons / 3);
   EXPECT_GT(ref.stats().patches_fitted, ref.stats().patches * 9 / 10);
 }
 
