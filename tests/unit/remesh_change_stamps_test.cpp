@@ -58,6 +58,32 @@ TEST(ChangeStamps, AFailureStaysSettledUntilSomethingItReadsChanges) {
   EXPECT_TRUE(stamps.edge_settled(t.shared));
 }
 
+// When the clock runs out it starts again from 1: every failure recorded before must be
+// forgotten, or a change stamped after the restart (with a smaller clock) would not unsettle
+// it, and a test computed ahead before the restart must not count as still right.
+TEST(ChangeStamps, TheClockRestartForgetsEveryFailureAndMoment) {
+  TwoTriangles t;
+  ChangeStamps stamps(t.mesh, /*last_clock=*/6);
+  for (int i = 0; i < 4; ++i) stamps.tick();
+  stamps.vertex_failed(t.a);  // at clock 5
+  stamps.edge_failed(t.shared);
+  const ChangeStamps::Moment before = stamps.now();
+  EXPECT_TRUE(stamps.vertex_settled(t.a));
+  EXPECT_TRUE(stamps.edge_unchanged_since(t.shared, before));
+  stamps.tick();  // 6, the last
+  EXPECT_TRUE(stamps.vertex_settled(t.a));
+  stamps.tick();  // restarts, then 2
+  EXPECT_FALSE(stamps.vertex_settled(t.a));
+  EXPECT_FALSE(stamps.edge_settled(t.shared));
+  EXPECT_FALSE(stamps.edge_unchanged_since(t.shared, before));
+  // After the restart stamps work as before: fail, then a neighbour's change unsettles.
+  stamps.vertex_failed(t.a);
+  EXPECT_TRUE(stamps.vertex_settled(t.a));
+  stamps.tick();
+  stamps.changed(t.d);
+  EXPECT_FALSE(stamps.vertex_settled(t.a));
+}
+
 TEST(ChangeStamps, AChangeStampedBeforeTheFailureDoesNotUnsettleIt) {
   TwoTriangles t;
   ChangeStamps stamps(t.mesh);
@@ -76,8 +102,8 @@ TEST(ChangeStamps, ARingChangeReachesTheNeighboursAndRetryForgets) {
   stamps.vertex_failed(t.a);
   stamps.edge_failed(t.shared);
   stamps.tick();
-  stamps.changed_with_ring(t.e);  // stamps e, b and c, not a
-  EXPECT_FALSE(stamps.vertex_settled(t.a));    // b and c are a's neighbours
+  stamps.changed_with_ring(t.e);                // stamps e, b and c, not a
+  EXPECT_FALSE(stamps.vertex_settled(t.a));     // b and c are a's neighbours
   EXPECT_FALSE(stamps.edge_settled(t.shared));  // b is one of its ends
   stamps.vertex_failed(t.a);
   stamps.vertex_retry(t.a);

@@ -17,7 +17,10 @@ namespace acsmesh::remesh_ops {
 class ChangeStamps {
  public:
   // Stamps are mesh properties so that they follow the handles through garbage collection.
-  explicit ChangeStamps(TriMesh& mesh) : mesh_(mesh) {
+  // The clock restarts after last_clock (tests pass a small one to reach the restart).
+  explicit ChangeStamps(TriMesh& mesh,
+                        std::uint32_t last_clock = std::numeric_limits<std::uint32_t>::max())
+      : mesh_(mesh), last_clock_(last_clock) {
     mesh_.add_property(changed_);
     mesh_.add_property(vertex_failed_);
     mesh_.add_property(edge_failed_);
@@ -39,7 +42,7 @@ class ChangeStamps {
   // whose members do not read each other's state.
   void tick() {
     // At the end of the range every recorded failure is forgotten (the tests just run again).
-    if (clock_ == std::numeric_limits<std::uint32_t>::max()) restart();
+    if (clock_ >= last_clock_) restart();
     ++clock_;
   }
   void changed(OpenMesh::VertexHandle v) { mesh_.property(changed_, v) = clock_; }
@@ -107,6 +110,7 @@ class ChangeStamps {
   }
 
   TriMesh& mesh_;
+  std::uint32_t last_clock_;
   // 32 bits are plenty for a tick per split, collapse, flip or smoothing colour and keep the
   // stamps at 4 bytes each (bunny_loop2's start mesh has 1.6 M edges; 64 bits added 41 MB).
   std::uint32_t clock_ = 1;  // above kNever, so a failure is always recorded as one
