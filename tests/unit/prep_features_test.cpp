@@ -245,5 +245,51 @@ TEST(PrepFeatures, TiltedFaceInFlatSkinMakesNoSharpEdges) {
   EXPECT_EQ(count_corners(p), 4u);  // only the boundary square's four 90° turns
 }
 
+// A roof ridge along x over stations x = 0..10: each side slopes down by `slope` degrees, so
+// the ridge turns the normal by twice that. Stations 5 and 6 slope by `middle` degrees.
+PolygonSoup roof(double slope, double middle) {
+  PolygonSoup s;
+  const int n = 10;
+  for (int i = 0; i <= n; ++i) {
+    const double a = (i == 5 || i == 6 ? middle : slope) * std::numbers::pi / 180.0;
+    s.points.emplace_back(i, -std::cos(a), -std::sin(a));  // 3i: left eave
+    s.points.emplace_back(i, 0.0, 0.0);                    // 3i + 1: ridge
+    s.points.emplace_back(i, std::cos(a), -std::sin(a));   // 3i + 2: right eave
+  }
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t l0 = 3 * i, r0 = l0 + 1, e0 = l0 + 2, l1 = l0 + 3, r1 = l0 + 4, e1 = l0 + 5;
+    const std::uint32_t faces[4][3] = {{l0, r0, r1}, {l0, r1, l1}, {r0, e0, e1}, {r0, e1, r1}};
+    for (const auto& f : faces) s.add_face(std::span<const std::uint32_t>(f, 3));
+  }
+  return s;
+}
+
+bool ridge_segment_is_sharp(const PreparedMesh& p, int station) {
+  for (auto e : p.mesh.edges()) {
+    const auto a = p.mesh.point(p.mesh.from_vertex_handle(p.mesh.halfedge_handle(e, 0)));
+    const auto b = p.mesh.point(p.mesh.to_vertex_handle(p.mesh.halfedge_handle(e, 0)));
+    const bool on_ridge = a[1] == 0 && a[2] == 0 && b[1] == 0 && b[2] == 0;
+    if (on_ridge && std::min(a[0], b[0]) == station && std::max(a[0], b[0]) == station + 1) {
+      return p.is_feature_edge(e) && !(p.edge_flags[e.idx()] & kEdgeBoundary);
+    }
+  }
+  ADD_FAILURE() << "no ridge segment at station " << station;
+  return false;
+}
+
+// A ridge turning 80° with a stretch turning only 50° (below the 60° sharp angle but above the
+// 41° half-way cosine): the dangling chain ends are extended through it, one feature line.
+// Turning 20° there, the stretch is no crease and the line stays cut.
+TEST(PrepFeatures, ADanglingChainIsExtendedThroughAWeakerCreaseOnly) {
+  const PreparedMesh weaker = prepare_mesh(roof(40.0, 25.0));
+  for (int i = 0; i < 10; ++i) EXPECT_TRUE(ridge_segment_is_sharp(weaker, i)) << i;
+  EXPECT_LT(weaker.report.sharp_candidates, 10u);  // the middle came from the extension
+
+  const PreparedMesh flat = prepare_mesh(roof(40.0, 10.0));
+  EXPECT_FALSE(ridge_segment_is_sharp(flat, 5));
+  EXPECT_TRUE(ridge_segment_is_sharp(flat, 0));
+  EXPECT_TRUE(ridge_segment_is_sharp(flat, 9));
+}
+
 }  // namespace
 }  // namespace acsmesh
