@@ -160,6 +160,12 @@ bool try_split(RemeshState& s, FH f) {
   Eigen::Vector3d q;
   VertexData dq;
   if (!place_split_vertex(s, e, q, dq) || !s.near_input(q, dq.triangle)) return false;
+  // q lies off the edge, on the surface: the chords to the edge's ends are new too.
+  const HH h0 = m.halfedge_handle(e, 0);
+  if (!chord_near_input(s, q, s.pos(m.from_vertex_handle(h0)), dq.triangle) ||
+      !chord_near_input(s, q, s.pos(m.to_vertex_handle(h0)), dq.triangle)) {
+    return false;
+  }
   double before = 2.0, after = 2.0;
   for (int side = 0; side < 2; ++side) {
     const HH h = m.halfedge_handle(e, side);

@@ -169,6 +169,11 @@ bool place_split_vertex(const RemeshState& s, OpenMesh::EdgeHandle e, Eigen::Vec
 // of those triangles goes to worst_alpha when given.
 bool split_keeps_validity(const RemeshState& s, OpenMesh::EdgeHandle e, const Eigen::Vector3d& q,
                           const VertexData& dq, double* worst_alpha = nullptr);
+// Whether the midpoints of the two halves of e split at q are near the input: q lies on the
+// surface, off the edge, so they are new points of the output (split_keeps_validity checks q
+// and the chords to the opposite vertices).
+bool halves_near_input(const RemeshState& s, OpenMesh::EdgeHandle e, const Eigen::Vector3d& q,
+                       const VertexData& dq);
 // Splits e at q, the two halves keeping e's feature data.
 void split_edge(RemeshState& s, OpenMesh::EdgeHandle e, const Eigen::Vector3d& q,
                 const VertexData& dq);

@@ -28,7 +28,10 @@ namespace {
 
 constexpr double kQualityFloor = 0.4;  // moves may trade quality above this for better lengths
 constexpr double kRelaxation = 0.5;
-constexpr double kSettled = 0.03;    // metric units; 0.01 moved 2.3x more for the same lengths
+// A step shorter than this (metric units) is not taken. 0.01 moved 2.3x more for the same
+// lengths; 0.045 against 0.03 halves the moves and ends the loop passes earlier (camelhead at
+// --hausdorff 1e-3: 9 -> 5 passes, 0.74 -> 0.56 s) with the same length and α figures.
+constexpr double kSettled = 0.045;
 constexpr std::size_t kGrain = 256;  // vertices per parallel task
 
 // α of the faces known so far in this sweep (NaN: not yet computed). A kept move stores the
