@@ -20,6 +20,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "acsmesh/malloc_arenas.hpp"
 #include "acsmesh/mesh_io.hpp"
 #include "acsmesh/polygon_triangulation.hpp"
 #include "acsmesh/quality_report.hpp"
@@ -126,6 +127,8 @@ void print_row(const char* who, double seconds, const acsmesh::QualityReport& q)
 }  // namespace
 
 int main(int argc, char** argv) {
+  // As the CLI runs the pipeline (acsmesh/malloc_arenas.hpp).
+  acsmesh::use_one_malloc_arena();
   CLI::App app{"acsmesh beside CGAL isotropic_remeshing at the same triangle count"};
   std::string file;
   acsmesh::PipelineParameters p;

@@ -15,6 +15,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "acsmesh/malloc_arenas.hpp"
 #include "acsmesh/mesh_io.hpp"
 #include "acsmesh/remesh_pipeline.hpp"
 
@@ -51,6 +52,8 @@ double high_water_mb() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // As the CLI runs the pipeline (acsmesh/malloc_arenas.hpp).
+  acsmesh::use_one_malloc_arena();
   CLI::App app{"Times the whole remeshing pipeline on one mesh"};
   std::string file;
   acsmesh::PipelineParameters p;

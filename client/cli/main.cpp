@@ -8,9 +8,13 @@
 #include <CLI/CLI.hpp>
 
 #include "acsmesh/input_error.hpp"
+#include "acsmesh/malloc_arenas.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
+  // One job a process: one malloc arena keeps the parallel stages' freed buffers from staying
+  // resident in the workers' arenas (acsmesh/malloc_arenas.hpp).
+  acsmesh::use_one_malloc_arena();
   CLI::App app{"acsmesh: adaptive surface remeshing driven by an anisotropic control space"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "acsmesh 0.1.0");
