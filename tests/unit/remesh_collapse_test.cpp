@@ -48,7 +48,7 @@ CollapseRun collapse_once(bool ahead, int threads, double hausdorff) {
   params.hausdorff_tolerance = hausdorff;
   remesh_ops::RemeshState s(p.triangles.mesh, *p.reference, *p.cs, params);
   remesh_ops::initialise_from_start(s, p.triangles);
-  s.judge_ahead = ahead;
+  s.judge_collapses_ahead = ahead;
   CollapseRun r;
   r.collapses = remesh_ops::collapse_short_edges(s);
   s.compact();
@@ -156,7 +156,7 @@ TEST(RemeshCollapse, TheLinkConditionAnswersAsOpenMesh) {
   RemeshParameters params;
   remesh_ops::RemeshState s(p.triangles.mesh, *p.reference, *p.cs, params);
   remesh_ops::initialise_from_start(s, p.triangles);
-  s.judge_ahead = false;
+  s.judge_collapses_ahead = false;
   remesh_ops::collapse_short_edges(s);
   add(expect_link_condition_as_openmesh(s.mesh, "collapsed plate"));
   EXPECT_GT(total.allowed, 10000u);

@@ -4,9 +4,7 @@
 // symmetric local optimum such as a grid of right triangles, the valence rule does
 // (Botsch–Kobbelt). The new triangles must stay valid against the reference. Sweeps go in edge
 // index order, for determinism; an edge whose test said no is not tested again until one of
-// its four vertices changes (change_stamps.hpp). The tests of a batch of edges are made ahead
-// in parallel against the mesh as the batch starts; in turn, a test is made again when one of
-// the edge's four vertices changed since, so the flips are those of testing each edge in turn.
+// its four vertices changes (change_stamps.hpp).
 
 #include <algorithm>
 #include <cmath>
@@ -14,9 +12,6 @@
 #include <cstdlib>
 #include <limits>
 #include <vector>
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include "remesh/remesh_state.hpp"
 
@@ -28,11 +23,6 @@ constexpr double kMinGain = 1e-3;  // α must rise by this much: no flip-floppin
 constexpr int kMaxSweeps = 3;
 constexpr double kValenceFlipKeep = 0.8;  // a valence flip keeps at least this share of α
 constexpr double kGoodPair = 0.9;         // α above which the α rule alone cannot gain much
-// Edges tested together ahead of their turn; below kParallelEdges edges every test is made in
-// turn.
-constexpr std::size_t kBatch = 2048;
-constexpr std::size_t kParallelEdges = 4 * kBatch;
-constexpr std::size_t kTestGrain = 128;
 
 // Distance of a valence from the regular one (corners are not counted).
 int valence_excess(bool corner, bool boundary, int valence) {
@@ -66,24 +56,20 @@ std::size_t flip_edges(RemeshState& s) {
   };
   constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> alpha(m.n_faces(), kUnknown);
-  // Tests in turn fill the α cache; tests made ahead (in parallel) only read it.
-  auto face_alpha = [&](OpenMesh::FaceHandle f, bool fill) {
+  auto face_alpha = [&](OpenMesh::FaceHandle f) {
     double& a = alpha[f.idx()];
-    if (!std::isnan(a)) return a;
-    const double computed = s.face_alpha(f);
-    if (fill) a = computed;
-    return computed;
+    if (std::isnan(a)) a = s.face_alpha(f);
+    return a;
   };
   // Whether flipping e raises α or evens out the valences (reads only e's four vertices).
-  auto flip_wanted = [&](OpenMesh::EdgeHandle e, bool fill) {
+  auto flip_wanted = [&](OpenMesh::EdgeHandle e) {
     const auto h = m.halfedge_handle(e, 0), o = m.halfedge_handle(e, 1);
     const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
     const auto c = m.to_vertex_handle(m.next_halfedge_handle(h));
     const auto d = m.to_vertex_handle(m.next_halfedge_handle(o));
     const int now = excess(a, 0) + excess(b, 0) + excess(c, 0) + excess(d, 0);
     const int then = excess(a, -1) + excess(b, -1) + excess(c, 1) + excess(d, 1);
-    const double before =
-        std::min(face_alpha(m.face_handle(h), fill), face_alpha(m.face_handle(o), fill));
+    const double before = std::min(face_alpha(m.face_handle(h)), face_alpha(m.face_handle(o)));
     // Good pairs are left alone unless the valences improve (saves most evaluations).
     if (before > kGoodPair && then >= now) return false;
     const Eigen::Vector3d pa = s.pos(a), pb = s.pos(b), pc = s.pos(c), pd = s.pos(d);
@@ -101,58 +87,33 @@ std::size_t flip_edges(RemeshState& s) {
     if (!m.is_flip_ok(e)) return false;
     return s.near_input(0.5 * (pc + pd), s.vd(c).triangle);
   };
-  auto testable = [&](OpenMesh::EdgeHandle e) {
-    return !m.status(e).deleted() && !s.is_feature(e) && !m.is_boundary(e) &&
-           // Nothing the test reads changed since it last said no (change_stamps.hpp).
-           !s.stamps.edge_settled(e);
-  };
-  const std::size_t n_edges = m.n_edges();  // flips make no edges
-  const bool ahead = s.judge_ahead && n_edges >= kParallelEdges;
-  // A test made ahead: 0 not made (the edge was not testable), 1 no, 2 yes.
-  std::vector<std::uint8_t> wanted(ahead ? kBatch : 0);
   std::size_t flips = 0;
   for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
     std::size_t this_sweep = 0;
-    for (std::size_t begin = 0; begin < n_edges; begin += kBatch) {
-      const std::size_t end = std::min(n_edges, begin + kBatch);
-      const ChangeStamps::Moment judged = s.stamps.now();
-      if (ahead) {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end, kTestGrain),
-                          [&](const tbb::blocked_range<std::size_t>& r) {
-                            for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                              const OpenMesh::EdgeHandle e(static_cast<int>(i));
-                              wanted[i - begin] = !testable(e) ? 0 : flip_wanted(e, false) ? 2 : 1;
-                            }
-                          });
+    for (auto e : m.edges()) {
+      if (m.status(e).deleted() || s.is_feature(e) || m.is_boundary(e)) continue;
+      // Nothing the test reads changed since it last said no (change_stamps.hpp).
+      if (s.stamps.edge_settled(e)) continue;
+      if (!flip_wanted(e)) {
+        s.stamps.edge_failed(e);
+        continue;
       }
-      for (std::size_t i = begin; i < end; ++i) {
-        const OpenMesh::EdgeHandle e(static_cast<int>(i));
-        if (!testable(e)) continue;
-        const std::uint8_t known = ahead ? wanted[i - begin] : 0;
-        const bool yes = known != 0 && s.stamps.edge_unchanged_since(e, judged)
-                             ? known == 2
-                             : flip_wanted(e, true);
-        if (!yes) {
-          s.stamps.edge_failed(e);
-          continue;
-        }
-        const auto h = m.halfedge_handle(e, 0), o = m.halfedge_handle(e, 1);
-        const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
-        const auto c = m.to_vertex_handle(m.next_halfedge_handle(h));
-        const auto d = m.to_vertex_handle(m.next_halfedge_handle(o));
-        const auto fh = m.face_handle(h), fo = m.face_handle(o);
-        s.stamps.tick();
-        m.flip(e);
-        for (auto v : {a, b, c, d}) s.stamps.changed(v);
-        --valence[a.idx()];
-        --valence[b.idx()];
-        ++valence[c.idx()];
-        ++valence[d.idx()];
-        // The flip keeps the two face handles but gives them new corners.
-        alpha[fh.idx()] = kUnknown;
-        alpha[fo.idx()] = kUnknown;
-        ++this_sweep;
-      }
+      const auto h = m.halfedge_handle(e, 0), o = m.halfedge_handle(e, 1);
+      const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
+      const auto c = m.to_vertex_handle(m.next_halfedge_handle(h));
+      const auto d = m.to_vertex_handle(m.next_halfedge_handle(o));
+      const auto fh = m.face_handle(h), fo = m.face_handle(o);
+      s.stamps.tick();
+      m.flip(e);
+      for (auto v : {a, b, c, d}) s.stamps.changed(v);
+      --valence[a.idx()];
+      --valence[b.idx()];
+      ++valence[c.idx()];
+      ++valence[d.idx()];
+      // The flip keeps the two face handles but gives them new corners.
+      alpha[fh.idx()] = kUnknown;
+      alpha[fo.idx()] = kUnknown;
+      ++this_sweep;
     }
     flips += this_sweep;
     if (this_sweep == 0) break;
