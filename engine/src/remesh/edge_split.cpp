@@ -38,20 +38,16 @@ bool place_split_vertex(const RemeshState& s, OpenMesh::EdgeHandle e, Eigen::Vec
   return q.allFinite();
 }
 
-bool halves_near_input(const RemeshState& s, OpenMesh::EdgeHandle e, const Eigen::Vector3d& q,
-                       const VertexData& dq) {
-  const TriMesh& m = s.mesh;
-  const auto h = m.halfedge_handle(e, 0);
-  return s.near_input(0.5 * (q + s.pos(m.from_vertex_handle(h))), dq.triangle) &&
-         s.near_input(0.5 * (q + s.pos(m.to_vertex_handle(h))), dq.triangle);
-}
-
 bool split_keeps_validity(const RemeshState& s, OpenMesh::EdgeHandle e, const Eigen::Vector3d& q,
                           const VertexData& dq, double* worst_alpha) {
   const TriMesh& m = s.mesh;
   if (worst_alpha) *worst_alpha = 2.0;
-  // The triangles the split makes must stay valid against the reference and near the input.
-  bool ok = s.near_input(q, dq.triangle);
+  // The triangles the split makes must stay valid against the reference and near the input:
+  // q lies on the surface, off the edge, so the two halves' midpoints are new points too.
+  const auto h0 = m.halfedge_handle(e, 0);
+  bool ok = s.near_input(q, dq.triangle) &&
+            s.near_input(0.5 * (q + s.pos(m.from_vertex_handle(h0))), dq.triangle) &&
+            s.near_input(0.5 * (q + s.pos(m.to_vertex_handle(h0))), dq.triangle);
   for (int side = 0; side < 2 && ok; ++side) {
     const auto h = m.halfedge_handle(e, side);
     if (m.is_boundary(h)) continue;
@@ -116,7 +112,7 @@ std::size_t split_long_edges(RemeshState& s) {
     Eigen::Vector3d q;
     VertexData dq;
     if (!place_split_vertex(s, e, q, dq)) continue;
-    if (!split_keeps_validity(s, e, q, dq) || !halves_near_input(s, e, q, dq)) continue;
+    if (!split_keeps_validity(s, e, q, dq)) continue;
     split_edge(s, e, q, dq);
     ++splits;
   }

@@ -145,8 +145,7 @@ std::size_t refine_far_input(RemeshState& s, double min_alpha) {
           double worst = 0.0;
           const bool placed = at_input_vertex ? place_at_input_vertex(s, e, p, q, dq)
                                               : place_split_vertex(s, e, q, dq);
-          return placed && split_keeps_validity(s, e, q, dq, &worst) && worst >= min_alpha &&
-                 halves_near_input(s, e, q, dq);
+          return placed && split_keeps_validity(s, e, q, dq, &worst) && worst >= min_alpha;
         };
         Eigen::Vector3d q;
         VertexData dq;

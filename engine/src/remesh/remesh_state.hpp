@@ -165,15 +165,11 @@ bool place_moved_vertex(const RemeshState& s, OpenMesh::VertexHandle v,
 bool place_split_vertex(const RemeshState& s, OpenMesh::EdgeHandle e, Eigen::Vector3d& q,
                         VertexData& d);
 // Whether splitting e at q keeps the triangles it makes valid against the reference, near the
-// input and no sliver worse than both the quality floor and the face they split; the worst α
-// of those triangles goes to worst_alpha when given.
+// input (q, both halves of e and the chords to the opposite vertices) and no sliver worse than both
+// the quality floor and the face they split; the worst α of those triangles goes to worst_alpha
+// when given.
 bool split_keeps_validity(const RemeshState& s, OpenMesh::EdgeHandle e, const Eigen::Vector3d& q,
                           const VertexData& dq, double* worst_alpha = nullptr);
-// Whether the midpoints of the two halves of e split at q are near the input: q lies on the
-// surface, off the edge, so they are new points of the output (split_keeps_validity checks q
-// and the chords to the opposite vertices).
-bool halves_near_input(const RemeshState& s, OpenMesh::EdgeHandle e, const Eigen::Vector3d& q,
-                       const VertexData& dq);
 // Splits e at q, the two halves keeping e's feature data.
 void split_edge(RemeshState& s, OpenMesh::EdgeHandle e, const Eigen::Vector3d& q,
                 const VertexData& dq);
