@@ -26,9 +26,9 @@ namespace acsmesh {
 // tolerance, still set the sizes of camelhead and bunny_loop2).
 inline constexpr double kHausdorffModeCurvatureRatio = 1.0;
 // Share of the Hausdorff tolerance that the remesher's guard and its far-input refinement aim
-// for: both look at vertices and edge midpoints, while a triangle's centre lies farther from
-// the surface (κh²/6 against κh²/8 for an edge) and edges up to √2 in the metric are kept, so
-// aiming at the full tolerance overshoots it.
+// for: both look at vertices and points along edges (midpoints and quarter points), while a
+// triangle's centre lies farther from the surface (κh²/6 against κh²/8 for an edge) and edges
+// up to √2 in the metric are kept, so aiming at the full tolerance overshoots it.
 inline constexpr double kToleranceShare = 0.65;
 // Share of the tolerance in the chord bound of the sizes, h ≤ √(8·share·TOL·D/κ). Larger than
 // the guard's: the guard and the refinement keep the distance where the sizes alone would pass

@@ -96,7 +96,7 @@ bool collapse_stays_near_input(const RemeshState& s, OpenMesh::HalfedgeHandle h)
     if (w == v1) continue;
     const auto e = m.edge_handle(hh);
     const Eigen::Vector3d pw = s.pos(w);
-    if (w != vl && w != vr && !s.near_input(0.5 * (p1 + pw), d1.triangle)) return false;
+    if (w != vl && w != vr && !s.chord_near_input(p1, pw, d1.triangle)) return false;
     // v0's other curve edge becomes v1-w: it must not cut the curve.
     if (feature_edge && s.is_feature(e) &&
         !s.feature_chord_ok(s.ed(e).curve, p1, d1, pw, s.vd(w))) {

@@ -85,7 +85,7 @@ std::size_t flip_edges(RemeshState& s) {
     if (!better) return false;
     if (after < s.p.min_quality && after <= before) return false;
     if (!m.is_flip_ok(e)) return false;
-    return s.near_input(0.5 * (pc + pd), s.vd(c).triangle);
+    return s.chord_near_input(pc, pd, s.vd(c).triangle);
   };
   std::size_t flips = 0;
   for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {

@@ -43,11 +43,11 @@ bool split_keeps_validity(const RemeshState& s, OpenMesh::EdgeHandle e, const Ei
   const TriMesh& m = s.mesh;
   if (worst_alpha) *worst_alpha = 2.0;
   // The triangles the split makes must stay valid against the reference and near the input:
-  // q lies on the surface, off the edge, so the two halves' midpoints are new points too.
+  // q lies on the surface, off the edge, so the two halves are new chords too.
   const auto h0 = m.halfedge_handle(e, 0);
   bool ok = s.near_input(q, dq.triangle) &&
-            s.near_input(0.5 * (q + s.pos(m.from_vertex_handle(h0))), dq.triangle) &&
-            s.near_input(0.5 * (q + s.pos(m.to_vertex_handle(h0))), dq.triangle);
+            s.chord_near_input(q, s.pos(m.from_vertex_handle(h0)), dq.triangle) &&
+            s.chord_near_input(q, s.pos(m.to_vertex_handle(h0)), dq.triangle);
   for (int side = 0; side < 2 && ok; ++side) {
     const auto h = m.halfedge_handle(e, side);
     if (m.is_boundary(h)) continue;
@@ -56,7 +56,7 @@ bool split_keeps_validity(const RemeshState& s, OpenMesh::EdgeHandle e, const Ei
     double qa, qb;
     ok = s.triangle_ok(s.pos(a), q, s.pos(c), s.vd(a), dq, s.vd(c), qa) &&
          s.triangle_ok(q, s.pos(b), s.pos(c), dq, s.vd(b), s.vd(c), qb) &&
-         s.near_input(0.5 * (q + s.pos(c)), dq.triangle);
+         s.chord_near_input(q, s.pos(c), dq.triangle);
     if (ok && worst_alpha) *worst_alpha = std::min({*worst_alpha, qa, qb});
     // A split may not create a sliver worse than both the floor and the face it splits.
     if (ok && std::min(qa, qb) < s.p.min_quality) {

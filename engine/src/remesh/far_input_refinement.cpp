@@ -1,6 +1,6 @@
 // Far-input refinement, run after the loop when a Hausdorff tolerance is set. The loop's guard
-// keeps the output near the input (its vertices and edge midpoints), not the input near the
-// output: a bump or a thin rim of the input between output vertices can stay farther than the
+// keeps the output near the input (its vertices and points along its edges), not the input near
+// the output: a bump or a thin rim of the input between output vertices can stay farther than the
 // tolerance (bunny at `--hausdorff 1e-3` was 0.143 % D from its output for a 0.1 % request).
 // Each round measures every input vertex against the output triangles and, farthest first,
 // splits the edge of the output triangle nearest to it that passes closest to it, or the next

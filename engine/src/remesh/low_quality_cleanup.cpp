@@ -44,10 +44,11 @@ double fan_quality(const RemeshState& s, std::initializer_list<VH> vs) {
   return worst;
 }
 
-// Whether segment a-b stays within the chord tolerance of the input (the cleanup's own guard).
-bool chord_near_input(const RemeshState& s, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+// Whether segment a-b stays within the Hausdorff tolerance of the input and, at its midpoint,
+// within the feature chord tolerance (the cleanup's own guard).
+bool cleanup_chord_ok(const RemeshState& s, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                       std::uint32_t hint) {
-  if (!s.near_input(0.5 * (a + b), hint)) return false;
+  if (!s.chord_near_input(a, b, hint)) return false;
   return !(s.feature_chord_tolerance > 0) ||
          s.ref.near_input(0.5 * (a + b), s.feature_chord_tolerance, hint);
 }
@@ -67,7 +68,7 @@ bool try_flip(RemeshState& s, OpenMesh::EdgeHandle e) {
     return false;
   }
   if (std::min(q1, q2) < before + kMinGain || !m.is_flip_ok(e)) return false;
-  if (!chord_near_input(s, pc, pd, s.vd(c).triangle)) return false;
+  if (!cleanup_chord_ok(s, pc, pd, s.vd(c).triangle)) return false;
   m.flip(e);
   return true;
 }
@@ -94,7 +95,7 @@ double collapse_result(RemeshState& s, HH h) {
   for (auto w : m.vv_range(v0)) {
     if (w == v1) continue;
     if (RemeshState::metric_length(s.vd(v1).tinv, s.vd(w).tinv, p1, s.pos(w)) > limit) return -1.0;
-    if (!chord_near_input(s, p1, s.pos(w), s.vd(v1).triangle)) return -1.0;
+    if (!cleanup_chord_ok(s, p1, s.pos(w), s.vd(v1).triangle)) return -1.0;
   }
   // v1's faces away from v0 stay as they are but still count in the fan.
   for (auto f : m.vf_range(v1)) {
@@ -162,8 +163,8 @@ bool try_split(RemeshState& s, FH f) {
   if (!place_split_vertex(s, e, q, dq) || !s.near_input(q, dq.triangle)) return false;
   // q lies off the edge, on the surface: the chords to the edge's ends are new too.
   const HH h0 = m.halfedge_handle(e, 0);
-  if (!chord_near_input(s, q, s.pos(m.from_vertex_handle(h0)), dq.triangle) ||
-      !chord_near_input(s, q, s.pos(m.to_vertex_handle(h0)), dq.triangle)) {
+  if (!cleanup_chord_ok(s, q, s.pos(m.from_vertex_handle(h0)), dq.triangle) ||
+      !cleanup_chord_ok(s, q, s.pos(m.to_vertex_handle(h0)), dq.triangle)) {
     return false;
   }
   double before = 2.0, after = 2.0;
@@ -176,7 +177,7 @@ bool try_split(RemeshState& s, FH f) {
     double qa, qb;
     if (!s.triangle_ok(s.pos(a), q, s.pos(c), s.vd(a), dq, s.vd(c), qa) ||
         !s.triangle_ok(q, s.pos(b), s.pos(c), dq, s.vd(b), s.vd(c), qb) ||
-        !chord_near_input(s, q, s.pos(c), dq.triangle)) {
+        !cleanup_chord_ok(s, q, s.pos(c), dq.triangle)) {
       return false;
     }
     after = std::min({after, qa, qb});
@@ -196,7 +197,7 @@ double move_result(const RemeshState& s, VH v, const Eigen::Vector3d& q, const V
   for (auto h : m.voh_range(v)) {
     const EdgeData& ed = s.ed(m.edge_handle(h));
     const VH w = m.to_vertex_handle(h);
-    if (!chord_near_input(s, q, s.pos(w), dq.triangle)) return -1.0;
+    if (!cleanup_chord_ok(s, q, s.pos(w), dq.triangle)) return -1.0;
     if (ed.flags != 0 && !s.feature_chord_ok(ed.curve, q, dq, s.pos(w), s.vd(w))) return -1.0;
   }
   return worst;

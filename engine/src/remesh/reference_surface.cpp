@@ -97,16 +97,21 @@ SurfaceProjection ReferenceGeometry::closest_on_input(const Eigen::Vector3d& p,
   return r;
 }
 
-bool ReferenceGeometry::near_input(const Eigen::Vector3d& p, double tolerance,
-                                   std::uint32_t hint) const {
+bool ReferenceGeometry::near_input(const Eigen::Vector3d& p, double tolerance, std::uint32_t hint,
+                                   std::uint32_t* found) const {
   const Data& d = *d_;
   // The local minimum closest_on_input settles on is no farther than any triangle the walk
   // has seen, so one seen within the tolerance answers the question.
   auto within = [&](const Candidate& c) { return std::sqrt(c.d2) <= tolerance; };
   Candidate best;
-  if (hint < d.triangles.size() && descend(d, p, hint, best, within)) return within(best);
+  if (hint < d.triangles.size() && descend(d, p, hint, best, within)) {
+    if (found) *found = best.t;
+    return within(best);
+  }
   if (!d.bvh || d.bvh->empty()) return within(best);
-  return std::sqrt(d.bvh->closest_point(p).squared_distance) <= tolerance;
+  const SurfacePoint sp = d.bvh->closest_point(p);
+  if (found) *found = sp.triangle;
+  return std::sqrt(sp.squared_distance) <= tolerance;
 }
 
 SurfaceProjection ReferenceGeometry::project_to_surface(const Eigen::Vector3d& p,

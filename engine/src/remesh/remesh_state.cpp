@@ -163,6 +163,17 @@ bool RemeshState::near_input(const Eigen::Vector3d& q, std::uint32_t hint) const
   return ref.near_input(q, p.hausdorff_tolerance, hint);
 }
 
+bool RemeshState::chord_near_input(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                   std::uint32_t hint) const {
+  if (!(p.hausdorff_tolerance > 0)) return true;
+  // The quarter points start their walks where the midpoint's ended, a triangle or two away.
+  const Eigen::Vector3d ab = b - a;
+  const double tol = p.hausdorff_tolerance;
+  std::uint32_t at_mid = hint;
+  return ref.near_input(a + 0.5 * ab, tol, hint, &at_mid) &&
+         ref.near_input(a + 0.25 * ab, tol, at_mid) && ref.near_input(a + 0.75 * ab, tol, at_mid);
+}
+
 VertexData RemeshState::make_vertex_data(const Eigen::Vector3d& q, const Eigen::Vector3d& normal,
                                          std::uint32_t triangle, std::uint32_t curve,
                                          std::uint32_t segment) const {

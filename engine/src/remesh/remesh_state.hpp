@@ -105,6 +105,11 @@ class RemeshState {
                         const Eigen::Vector3d& b, const VertexData& db) const;
   // Whether p is within the Hausdorff tolerance of the input (always true without one).
   bool near_input(const Eigen::Vector3d& p, std::uint32_t hint) const;
+  // Whether segment a-b is within the Hausdorff tolerance of the input at its midpoint and its
+  // quarter points: a chord that cuts a crease of the input (one not sharp enough to be a
+  // feature) is farthest from it near the crease, not at its midpoint.
+  bool chord_near_input(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                        std::uint32_t hint) const;
   // Vertex data for a point placed on the reference (metric looked up at the point).
   VertexData make_vertex_data(const Eigen::Vector3d& p, const Eigen::Vector3d& normal,
                               std::uint32_t triangle, std::uint32_t curve,

@@ -73,7 +73,7 @@ bool try_move(RemeshState& s, OpenMesh::VertexHandle v, const Eigen::Vector3d& q
   }
   if (s.p.hausdorff_tolerance > 0) {
     for (auto w : m.vv_range(v)) {
-      if (!s.near_input(0.5 * (q + s.pos(w)), dq.triangle)) return false;
+      if (!s.chord_near_input(q, s.pos(w), dq.triangle)) return false;
     }
   }
   m.set_point(v, TriMesh::Point(q.x(), q.y(), q.z()));
