@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 #include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+
+#include <limits>
 
 namespace acsmesh {
 namespace {
@@ -159,6 +162,38 @@ TEST(MetricIntersection, StaysFiniteAndPositiveDefiniteForExtremeRatios) {
       EXPECT_GE(lc, std::max(la, lb) * (1 - 1e-6)) << "case " << i;
     }
   }
+}
+
+// The pivot test behind metric_contains and the gradation's inside test: it must answer as the
+// SVD for matrices on both sides of the bound, 1e-9 relative away from it (square, graded and
+// rotated ones, singular values 1e-4..1e4 around it), and say false for non-finite entries.
+TEST(MetricIntersection, TheSingularValueBoundAnswersAsTheSvd) {
+  MetricSampler rs(311);
+  int below = 0, above = 0;
+  for (int i = 0; i < 20000; ++i) {
+    Eigen::Vector3d sigma(rs.log_uniform(1e-4, 1.0), rs.log_uniform(1e-4, 1.0), 1.0);
+    // The largest one just below or just above 1, or anywhere.
+    const int kind = i % 3;
+    sigma(2) = kind == 0
+                   ? 1.0 - rs.log_uniform(1e-9, 1e-2)
+                   : (kind == 1 ? 1.0 + rs.log_uniform(1e-9, 1e-2) : rs.log_uniform(1e-4, 1e4));
+    const Eigen::Matrix3d x = rs.rotation() * sigma.asDiagonal() * rs.rotation().transpose();
+    const double bound = rs.log_uniform(0.25, 4.0);
+    const Eigen::Matrix3d scaled = std::sqrt(bound) * x;
+    const double largest = Eigen::JacobiSVD<Eigen::Matrix3d>(scaled).singularValues()(0);
+    const double ratio = largest * largest / bound;
+    if (std::abs(ratio - 1.0) < 1e-9) continue;
+    const bool expected = ratio < 1.0;
+    (expected ? below : above)++;
+    ASSERT_EQ(largest_singular_value_squared_below(scaled, bound), expected) << "case " << i;
+  }
+  EXPECT_GT(below, 5000);
+  EXPECT_GT(above, 5000);
+  Eigen::Matrix3d bad = 0.5 * Eigen::Matrix3d::Identity();
+  bad(1, 2) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(largest_singular_value_squared_below(bad, 1.0));
+  bad(1, 2) = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(largest_singular_value_squared_below(bad, 1.0));
 }
 
 }  // namespace

@@ -74,13 +74,11 @@ bool bound_length_form_by_gradation(const Eigen::Matrix3d& ta, const Eigen::Matr
                                     double& h_hi) {
   const double eta = 1.0 + (ta_inv * e).norm() * log_beta;
   // b inside grown(a) = η·T_a  <=>  σmax(X) <= 1 with X = (η·T_a)⁻¹·T_b. ‖X‖_F bounds σmax and
-  // costs nothing; the eigenvalue is only needed near the boundary.
+  // costs nothing; the pivot test is only needed near the boundary.
   const Eigen::Matrix3d x = (ta_inv * tb) / eta;
   constexpr double kInside = (1.0 + 1e-10) * (1.0 + 1e-10);
   if (x.squaredNorm() <= kInside) return false;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-  es.computeDirect(x.transpose() * x, Eigen::EigenvaluesOnly);
-  if (es.eigenvalues()(2) <= kInside) return false;
+  if (largest_singular_value_squared_below(x, kInside)) return false;
 
   // Simultaneous reduction in the frame of G = η·T_a: N = G·M_b·G = YᵀY with Y = T_b⁻¹·G,
   // N = Q·Λ·Qᵀ; then (G ∩ b)⁻¹ in tensor form is G·Q·min(1, Λ⁻¹)·Qᵀ·G = P and T = P^(1/2).
@@ -94,6 +92,7 @@ bool bound_length_form_by_gradation(const Eigen::Matrix3d& ta, const Eigen::Matr
     return true;
   };
   const Eigen::Matrix3d y = tb.inverse() * g;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
   es.computeDirect(y.transpose() * y, Eigen::ComputeEigenvectors);
   // N squares the size ratios between b and G; the closed-form eigenvectors lose accuracy as
   // eps·λmax/λmin, so only similar metrics (neighbours in a graded field) take this path.

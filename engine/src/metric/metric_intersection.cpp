@@ -1,6 +1,5 @@
 #include "acsmesh/metric_intersection.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
@@ -11,13 +10,10 @@ namespace acsmesh {
 
 bool metric_contains(const Metric& outer, const Metric& inner) {
   // Closed-form 3×3 work only (~0.1 µs against ~2 µs for the full intersection): the cofactor
-  // inverse and the direct eigenvalues are accurate to far better than the margin for the
-  // size ratios the engine admits (h_max/h_min ≤ 1e8 gives errors ~1e-8 relative).
+  // inverse and the pivots are accurate to far better than the margin for the size ratios the
+  // engine admits (h_max/h_min ≤ 1e8 gives errors ~1e-8 relative).
   const Eigen::Matrix3d x = outer.length_form().inverse() * inner.length_form();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-  es.computeDirect(x.transpose() * x, Eigen::EigenvaluesOnly);
-  const double lambda_max = es.eigenvalues()(2);
-  return std::isfinite(lambda_max) && lambda_max <= (1.0 - 1e-6) * (1.0 - 1e-6);
+  return largest_singular_value_squared_below(x, (1.0 - 1e-6) * (1.0 - 1e-6));
 }
 
 Metric intersect_crossing(const MetricFrame& f1, const MetricFrame& f2) {
