@@ -20,7 +20,8 @@ TEST(RemeshGrowthRoom, TheFirstSplitsReallocateNoArrayOfTheStartMesh) {
   remesh_ops::initialise_from_start(s, start);
   TriMesh& m = s.mesh;
   const void* points = m.points();
-  const void* face_normals = m.property(m.face_normals_pph()).data_vector().data();
+  // The remesh computes face normals for its output only.
+  EXPECT_FALSE(m.has_face_normals());
   const void* vertex_data = m.property(s.vdata).data_vector().data();
   const void* edge_data = m.property(s.edata).data_vector().data();
   const std::size_t vertices = m.n_vertices();
@@ -37,7 +38,6 @@ TEST(RemeshGrowthRoom, TheFirstSplitsReallocateNoArrayOfTheStartMesh) {
   ASSERT_EQ(splits, 100u);
   ASSERT_EQ(m.n_vertices(), vertices + 100);
   EXPECT_EQ(points, m.points());
-  EXPECT_EQ(face_normals, m.property(m.face_normals_pph()).data_vector().data());
   EXPECT_EQ(vertex_data, m.property(s.vdata).data_vector().data());
   EXPECT_EQ(edge_data, m.property(s.edata).data_vector().data());
 }

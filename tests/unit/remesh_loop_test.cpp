@@ -50,6 +50,14 @@ TEST(RemeshLoop, SphereReachesUniformSizeAndStaysOnTheSphere) {
   EXPECT_EQ(euler_characteristic(m), 2);
   // On the sphere within the input facets' own sagitta (≈ 1e-3 at level 4).
   for (auto v : m.vertices()) EXPECT_NEAR(m.point(v).norm(), r, 2e-3 * r);
+  // The output's face normals (computed at the end only) are its unit outward normals.
+  ASSERT_TRUE(m.has_face_normals());
+  for (auto f : m.faces()) {
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (auto v : m.fv_range(f)) centroid += to_eigen(m.point(v)) / 3.0;
+    EXPECT_GT(to_eigen(m.normal(f)).dot(centroid.normalized()), 0.95);
+    EXPECT_NEAR(to_eigen(m.normal(f)).norm(), 1.0, 1e-12);
+  }
   // About the number of triangles an ideal size-h mesh of the sphere has.
   const double ideal = 4 * M_PI * r * r / (std::sqrt(3.0) / 4 * h * h);
   EXPECT_GT(m.n_faces(), 0.5 * ideal);

@@ -31,7 +31,9 @@ std::vector<std::array<std::uint32_t, 3>> triangulate_polygon(
     const std::function<bool(std::uint32_t, std::uint32_t)>& diagonal_allowed);
 
 struct TriangulatedMesh {
-  TriMesh mesh;  // same vertex indices and points as prepared.mesh; face normals not required
+  // Same vertex indices and points as prepared.mesh. Without face normals: nothing reads them
+  // before the remesh computes its output's (27 MB on bunny_loop2's 1.1 M triangles).
+  TriMesh mesh;
   std::vector<std::uint8_t> edge_flags;     // per TriMesh edge: EdgeFlag bits of the polygon
                                             // edge it came from; diagonals 0
   std::vector<std::uint8_t> vertex_flags;   // copy of prepared.vertex_flags

@@ -176,6 +176,8 @@ TriangulatedMesh triangulate_polygons(const PreparedMesh& prepared) {
   const PolyMesh& input = prepared.mesh;
   const std::size_t polygon_count = input.n_faces(), polygon_edges = input.n_edges();
   TriangulatedMesh out;
+  // Released before assign() sizes it (TriangulatedMesh: nothing reads it before the remesh).
+  out.mesh.release_face_normals();
   out.face_polygon.resize(polygon_count);
   for (std::size_t f = 0; f < polygon_count; ++f) out.face_polygon[f] = std::uint32_t(f);
   out.edge_flags.assign(polygon_edges, 0);

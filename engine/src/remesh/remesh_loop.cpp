@@ -289,6 +289,7 @@ RemeshResult remesh(TriangulatedMesh&& start, const ReferenceGeometry& reference
   m.remove_property(s.vdata);
   m.remove_property(s.edata);
   s.stamps.remove_properties();
+  if (!m.has_face_normals()) m.request_face_normals();
   m.update_face_normals();
   r.mesh = std::move(m);
   r.stats = stats;

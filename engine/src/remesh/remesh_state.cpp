@@ -26,9 +26,9 @@ RemeshState::RemeshState(TriMesh& m, const ReferenceGeometry& reference,
   mesh.request_vertex_status();
   mesh.request_edge_status();
   mesh.request_face_status();
-  const bool had_face_normals = mesh.has_face_normals();
-  mesh.request_face_normals();
-  if (!had_face_normals) give_new_property_room(mesh, mesh.face_normals_pph());
+  // Face normals are computed for the output only (remesh_loop.cpp): no step reads them, and
+  // kept through the loop they were 27 MB on bunny_loop2. (triangulate_polygons gives none.)
+  if (mesh.has_face_normals()) mesh.release_face_normals();
   mesh.add_property(vdata);
   mesh.add_property(edata);
   // Room for the first sweep's splits (growth_room.hpp): the per-vertex data is the largest
