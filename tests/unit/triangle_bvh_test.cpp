@@ -240,7 +240,7 @@ TEST(TriangleBvh, ParallelBuildGivesTheSameTreeForAnyThreadCount) {
   std::optional<TriangleBvh> one, two;
   tbb::task_arena(1).execute([&] { one.emplace(s.points, s.triangles); });
   tbb::task_arena(2).execute([&] { two.emplace(s.points, s.triangles); });
-  EXPECT_EQ(one->node_count(), median_split_tree_nodes(s.triangles.size(), 4));
+  EXPECT_EQ(one->node_count(), median_split_tree_nodes(s.triangles.size(), TriangleBvh::kLeafSize));
   EXPECT_EQ(one->node_count(), two->node_count());
   const auto queries = random_queries(s, 60, 17);
   for (const auto& p : queries) {
