@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <random>
 
 #include "prep_test_support.hpp"
@@ -173,6 +174,36 @@ TEST(RemeshReference, CircularBoundaryIsOneClosedCurveFollowedByTheFit) {
   EXPECT_GT(on_fit, 150u);
   // The chord sagitta of a 48-gon of radius 1 is 1 − cos(π/48) ≈ 2.1e-3; the fit does better.
   EXPECT_LT(worst_fit, 1 - std::cos(M_PI / 48));
+}
+
+// The pipeline frees the prepared mesh when the reference says it is done with it, before the
+// BVH and the vertex lists are built: a reference whose prepared mesh was destroyed then must
+// answer exactly as one built with it alive (under ASan, any later read of it would fail).
+TEST(RemeshReference, ThePreparedMeshMayBeFreedOnceThePatchesAreFitted) {
+  auto p = testing::uniform_pipeline(testing::icosphere(1.0, 3, 0.2), 0.1);
+  auto prepared = std::make_unique<PreparedMesh>(p.prepared);
+  int calls = 0;
+  const ReferenceGeometry freed(*prepared, p.triangles, *p.cs, ReferenceOptions{}, [&] {
+    ++calls;
+    prepared.reset();
+  });
+  EXPECT_EQ(calls, 1);
+  EXPECT_EQ(prepared, nullptr);
+  const ReferenceGeometry& kept = *p.reference;
+  EXPECT_EQ(freed.stats().patches, kept.stats().patches);
+  EXPECT_EQ(freed.stats().patches_fitted, kept.stats().patches_fitted);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0, 1);
+  std::uniform_int_distribution<std::uint32_t> tri(0, kept.triangle_count() - 1);
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3d q = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized() * 1.05;
+    const std::uint32_t hint = i % 2 ? kNoTriangle : tri(rng);
+    const SurfaceProjection a = freed.project_to_surface(q, hint);
+    const SurfaceProjection b = kept.project_to_surface(q, hint);
+    EXPECT_EQ(a.point, b.point) << "point " << i;
+    EXPECT_EQ(a.triangle, b.triangle) << "point " << i;
+    EXPECT_EQ(a.on_patch, b.on_patch) << "point " << i;
+  }
 }
 
 }  // namespace

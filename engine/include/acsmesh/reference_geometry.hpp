@@ -8,6 +8,7 @@
 // Remeshing places every new or moved vertex with these projections (docs/remeshing.md).
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <span>
@@ -68,9 +69,12 @@ struct ReferenceStats {
 class ReferenceGeometry {
  public:
   // Builds patches (a seed polygon and its neighbours each, fitted in parallel) and feature
-  // curves.
+  // curves. `prepared` is not read once the patches are fitted: done_with_prepared, when
+  // given, is called then, and may free it before the rest (the BVH, vertex-to-triangle
+  // lists: 50 MB on bunny_loop2) is built.
   ReferenceGeometry(const PreparedMesh& prepared, const TriangulatedMesh& triangles,
-                    const ControlSpace& cs, const ReferenceOptions& options = {});
+                    const ControlSpace& cs, const ReferenceOptions& options = {},
+                    const std::function<void()>& done_with_prepared = {});
   ~ReferenceGeometry();
   ReferenceGeometry(ReferenceGeometry&&) noexcept;
   ReferenceGeometry& operator=(ReferenceGeometry&&) noexcept;

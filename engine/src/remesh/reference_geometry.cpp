@@ -106,7 +106,8 @@ std::vector<std::uint32_t> group_polygons(const PreparedMesh& prepared,
 
 ReferenceGeometry::ReferenceGeometry(const PreparedMesh& prepared,
                                      const TriangulatedMesh& triangles, const ControlSpace& cs,
-                                     const ReferenceOptions& options)
+                                     const ReferenceOptions& options,
+                                     const std::function<void()>& done_with_prepared)
     : d_(std::make_unique<Data>()) {
   const auto t0 = std::chrono::steady_clock::now();
   Data& d = *d_;
@@ -125,18 +126,71 @@ ReferenceGeometry::ReferenceGeometry(const PreparedMesh& prepared,
   d.triangles.resize(tm.n_faces());
   d.triangle_normals.resize(tm.n_faces());
   d.triangle_patch.resize(tm.n_faces());
-  d.vertex_triangle_start.assign(tm.n_vertices() + 1, 0);
   for (auto f : tm.faces()) {
     int k = 0;
-    for (auto v : tm.fv_range(f)) {
-      d.triangles[f.idx()][k++] = static_cast<std::uint32_t>(v.idx());
-      ++d.vertex_triangle_start[v.idx() + 1];
-    }
+    for (auto v : tm.fv_range(f)) d.triangles[f.idx()][k++] = static_cast<std::uint32_t>(v.idx());
     const auto& t = d.triangles[f.idx()];
     const Eigen::Vector3d n =
         (d.points[t[1]] - d.points[t[0]]).cross(d.points[t[2]] - d.points[t[0]]);
     d.triangle_normals[f.idx()] = n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : n;
     d.triangle_patch[f.idx()] = triangles.face_polygon[f.idx()];
+  }
+  {
+    // Scoped: the workers' gatherers index `prepared`.
+    const std::size_t nf = prepared.mesh.n_faces();
+    for (std::uint32_t p : d.triangle_patch) {
+      if (p >= nf) throw std::invalid_argument("ReferenceGeometry: face_polygon out of range");
+    }
+    // Seeds first; a claimed polygon whose seed has no fit over the full rings (a fallback to
+    // fewer rings leaves it on the edge of the fitted points, or outside) gets its own fit.
+    std::vector<std::uint32_t> seeds;
+    std::vector<std::uint32_t> polygon_patch = group_polygons(prepared, seeds);
+    struct Worker {
+      explicit Worker(const PreparedMesh& pm) : gatherer(pm) {}
+      NeighbourhoodGatherer gatherer;
+      FaceNeighbourhood nb;
+    };
+    tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(prepared); });
+    auto fit_all = [&](std::size_t first_patch, std::vector<int>& layers) {
+      layers.assign(seeds.size() - first_patch, 0);
+      tbb::parallel_for(
+          tbb::blocked_range<std::size_t>(first_patch, seeds.size(), 64), [&](const auto& range) {
+            Worker& w = workers.local();
+            for (std::size_t k = range.begin(); k < range.end(); ++k) {
+              d.patches[k] = fit_patch(prepared, cs, options, d.max_deviation, w.gatherer, w.nb,
+                                       OpenMesh::FaceHandle(static_cast<int>(seeds[k])),
+                                       layers[k - first_patch]);
+            }
+          });
+    };
+    std::vector<int> seed_layers;
+    // Room for the own fits added below (at most one a polygon; address space until written):
+    // growing the patches then reallocated bunny_loop2's 78 MB of them, old beside new, the
+    // pipeline's memory peak (488 -> 558 MB).
+    d.patches.reserve(nf);
+    d.patches.resize(seeds.size());
+    fit_all(0, seed_layers);
+    const std::size_t grouped = seeds.size();
+    const int full_rings = std::max(1, options.patch_layers);
+    for (std::uint32_t f = 0; f < nf; ++f) {
+      const std::uint32_t id = polygon_patch[f];
+      if (id < grouped && seeds[id] != f && seed_layers[id] < full_rings) {
+        polygon_patch[f] = static_cast<std::uint32_t>(seeds.size());
+        seeds.push_back(f);
+      }
+    }
+    if (seeds.size() > grouped) {
+      std::vector<int> own_layers;
+      d.patches.resize(seeds.size());
+      fit_all(grouped, own_layers);
+    }
+    for (std::uint32_t& p : d.triangle_patch) p = polygon_patch[p];
+  }
+  if (done_with_prepared) done_with_prepared();  // prepared is not read from here on
+
+  d.vertex_triangle_start.assign(tm.n_vertices() + 1, 0);
+  for (const auto& t : d.triangles) {
+    for (std::uint32_t v : t) ++d.vertex_triangle_start[v + 1];
   }
   for (std::size_t v = 0; v < tm.n_vertices(); ++v) {
     d.vertex_triangle_start[v + 1] += d.vertex_triangle_start[v];
@@ -153,54 +207,6 @@ ReferenceGeometry::ReferenceGeometry(const PreparedMesh& prepared,
   // Views d.points and d.triangles (fixed from here on) rather than a second copy of them.
   d.bvh = std::make_unique<TriangleBvh>(TriangleBvh::viewing(d.points, d.triangles));
 
-  const std::size_t nf = prepared.mesh.n_faces();
-  for (std::uint32_t p : d.triangle_patch) {
-    if (p >= nf) throw std::invalid_argument("ReferenceGeometry: face_polygon out of range");
-  }
-  // Seeds first; a claimed polygon whose seed has no fit over the full rings (a fallback to
-  // fewer rings leaves it on the edge of the fitted points, or outside) gets its own fit.
-  std::vector<std::uint32_t> seeds;
-  std::vector<std::uint32_t> polygon_patch = group_polygons(prepared, seeds);
-  struct Worker {
-    explicit Worker(const PreparedMesh& pm) : gatherer(pm) {}
-    NeighbourhoodGatherer gatherer;
-    FaceNeighbourhood nb;
-  };
-  tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(prepared); });
-  auto fit_all = [&](std::size_t first_patch, std::vector<int>& layers) {
-    layers.assign(seeds.size() - first_patch, 0);
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(first_patch, seeds.size(), 64), [&](const auto& range) {
-          Worker& w = workers.local();
-          for (std::size_t k = range.begin(); k < range.end(); ++k) {
-            d.patches[k] = fit_patch(prepared, cs, options, d.max_deviation, w.gatherer, w.nb,
-                                     OpenMesh::FaceHandle(static_cast<int>(seeds[k])),
-                                     layers[k - first_patch]);
-          }
-        });
-  };
-  std::vector<int> seed_layers;
-  // Room for the own fits added below (at most one a polygon; address space until written):
-  // growing the patches then reallocated bunny_loop2's 78 MB of them, old beside new, the
-  // pipeline's memory peak (488 -> 558 MB).
-  d.patches.reserve(nf);
-  d.patches.resize(seeds.size());
-  fit_all(0, seed_layers);
-  const std::size_t grouped = seeds.size();
-  const int full_rings = std::max(1, options.patch_layers);
-  for (std::uint32_t f = 0; f < nf; ++f) {
-    const std::uint32_t id = polygon_patch[f];
-    if (id < grouped && seeds[id] != f && seed_layers[id] < full_rings) {
-      polygon_patch[f] = static_cast<std::uint32_t>(seeds.size());
-      seeds.push_back(f);
-    }
-  }
-  if (seeds.size() > grouped) {
-    std::vector<int> own_layers;
-    d.patches.resize(seeds.size());
-    fit_all(grouped, own_layers);
-  }
-  for (std::uint32_t& p : d.triangle_patch) p = polygon_patch[p];
   d.stats.patches = d.patches.size();
   for (const auto& p : d.patches) d.stats.patches_fitted += p.fit.ok() ? 1 : 0;
 

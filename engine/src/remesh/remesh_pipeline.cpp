@@ -224,15 +224,17 @@ RemeshOutcome remesh_stages(const PreparedMesh& prepared,
 
     t0 = Clock::now();
     reporter.report(PipelineStage::kReference, 0.0);
-    reference.emplace(prepared, start, control_space);
+    // Read before the reference frees prepared, once its patches are fitted (on bunny_loop2
+    // the BVH and vertex lists built after would have been the memory peak beside it).
+    const double diagonal = prepared.diagonal;
+    features = input_features(prepared);
+    reference.emplace(prepared, start, control_space, ReferenceOptions{}, [&] {
+      done_with_prepared();  // prepared is not read from here on
+      release_free_heap_pages();
+    });
     out.quality.stage_seconds.emplace_back(to_string(PipelineStage::kReference), seconds_since(t0));
     RemeshParameters rp = p.remesh;
-    if (p.hausdorff > 0.0) {
-      rp.hausdorff_tolerance = kToleranceShare * p.hausdorff * prepared.diagonal;
-    }
-    features = input_features(prepared);
-    done_with_prepared();  // prepared is not read from here on
-    release_free_heap_pages();
+    if (p.hausdorff > 0.0) rp.hausdorff_tolerance = kToleranceShare * p.hausdorff * diagonal;
 
     t0 = Clock::now();
     out.result = remesh(std::move(start), *reference, control_space, rp, [&](double fraction) {
