@@ -46,7 +46,13 @@ TEST(MallocArenas, AThreadStartedAfterwardsAllocatesFromTheMainArena) {
   std::thread([&] {
     void* p = std::malloc(200);
     // glibc marks a chunk from any arena but the main one in its size word (NON_MAIN_ARENA).
+    // malloc wrote that word; GCC, which sees only the 200 bytes after it, would call the
+    // read out of bounds and uninitialised.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Warray-bounds"
     main_arena = (static_cast<const std::size_t*>(p)[-1] & 0x4) == 0;
+#pragma GCC diagnostic pop
     std::free(p);
   }).join();
   EXPECT_TRUE(main_arena);
