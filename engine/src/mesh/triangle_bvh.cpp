@@ -16,7 +16,6 @@
 namespace acsmesh {
 namespace {
 
-constexpr std::uint32_t kLeafSize = TriangleBvh::kLeafSize;
 // Ranges at least this long build their two subtrees in parallel.
 constexpr std::uint32_t kParallelRange = 1u << 14;
 

@@ -44,11 +44,13 @@ double fan_quality(const RemeshState& s, std::initializer_list<VH> vs) {
   return worst;
 }
 
-// Whether segment a-b stays within the Hausdorff tolerance of the input and, at its midpoint,
-// within the feature chord tolerance (the cleanup's own guard).
+// Whether segment a-b stays within the Hausdorff tolerance of the input (at the guard's three
+// points) or, without one, within the feature chord tolerance at its midpoint (the cleanup's
+// own guard). With a Hausdorff tolerance the feature chord tolerance is that tolerance
+// (RemeshState), whose midpoint test chord_near_input has made.
 bool cleanup_chord_ok(const RemeshState& s, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                       std::uint32_t hint) {
-  if (!s.chord_near_input(a, b, hint)) return false;
+  if (s.p.hausdorff_tolerance > 0) return s.chord_near_input(a, b, hint);
   return !(s.feature_chord_tolerance > 0) ||
          s.ref.near_input(0.5 * (a + b), s.feature_chord_tolerance, hint);
 }
