@@ -193,18 +193,34 @@ void add_stats(SourceStatistics& total, const SourceStatistics& part) {
   total.contour_failed += part.contour_failed;
 }
 
-// Mode "0": every face fits on its own; faces are independent, so chunks run in parallel and
-// are concatenated in face order (identical output for any thread count).
+// Mode "0": every face fits on its own; faces are independent, so chunks run in parallel, each
+// face's source into its own slot of the result (identical output for any thread count).
 void generate_face_only(const PreparedMesh& prepared, const SourceGenerationOptions& options,
                         GeneratedSources& result) {
   const std::size_t n = prepared.mesh.n_faces();
   constexpr std::size_t kChunk = 1024;
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
   struct Chunk {
-    std::vector<MetricSource> faces, contours;
+    std::vector<MetricSource> contours;
     SourceStatistics stats;
   };
   std::vector<Chunk> parts(chunks);
+  // Slots rather than per-chunk lists concatenated afterwards: the concatenation held
+  // bunny_loop2's 1.1 M face sources (104 bytes each) twice, +110 MB at the control-space
+  // stage's memory peak.
+  std::vector<MetricSource>& sources = result.sources;
+  const std::size_t first = sources.size();
+  // Room for the contour sources too, at most one a face beside each feature edge: appending
+  // them must not reallocate (and copy) the face sources.
+  std::size_t most_contours = 0;
+  if (options.contour_sources) {
+    for (auto e : prepared.mesh.edges()) {
+      if (prepared.is_feature_edge(e)) most_contours += prepared.mesh.is_boundary(e) ? 1 : 2;
+    }
+  }
+  sources.reserve(first + n + most_contours);
+  sources.resize(first + n);
+  std::vector<std::uint8_t> filled(n, 0);
   // One worker per thread: its scratch marks span the whole mesh, too costly to build per chunk.
   tbb::enumerable_thread_specific<FaceWorker> workers(
       [&] { return FaceWorker(prepared, options); });
@@ -218,10 +234,9 @@ void generate_face_only(const PreparedMesh& prepared, const SourceGenerationOpti
         QuadricFit q = worker.fit(f, tolerance);
         count_fit(q, part.stats);
         if (!q.ok()) continue;
-        MetricSource src;
         FaceCurvature fc;
-        if (!worker.face_source(q, f, src, fc)) continue;
-        part.faces.push_back(src);
+        if (!worker.face_source(q, f, sources[first + i], fc)) continue;
+        filled[i] = 1;
         ++part.stats.face_sources;
         if (options.keep_face_curvatures) result.face_curvatures[i] = fc;
         if (options.contour_sources)
@@ -229,17 +244,15 @@ void generate_face_only(const PreparedMesh& prepared, const SourceGenerationOpti
       }
     }
   });
-  // One allocation for all: growing by doubling copied bunny_loop2's 1.1 M sources several
-  // times over, each time into freshly faulted pages.
-  std::size_t total = result.sources.size();
-  for (const Chunk& part : parts) total += part.faces.size() + part.contours.size();
-  result.sources.reserve(total);
-  for (const Chunk& part : parts) {
-    result.sources.insert(result.sources.end(), part.faces.begin(), part.faces.end());
-    add_stats(result.stats, part.stats);
+  // Close the gaps of faces without a source, in face order.
+  std::size_t kept = first;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (filled[i]) sources[kept++] = sources[first + i];
   }
+  sources.resize(kept);
+  for (const Chunk& part : parts) add_stats(result.stats, part.stats);
   for (const Chunk& part : parts) {
-    result.sources.insert(result.sources.end(), part.contours.begin(), part.contours.end());
+    sources.insert(sources.end(), part.contours.begin(), part.contours.end());
   }
 }
 
