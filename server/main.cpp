@@ -20,6 +20,7 @@
 #include <fmt/format.h>
 
 #include "acsmesh/input_error.hpp"
+#include "acsmesh/transparent_huge_pages.hpp"
 #include "call_log.hpp"
 #include "remesher_service.hpp"
 #include "session_checkpoint.hpp"
@@ -127,9 +128,10 @@ int serve(const ServerConfig& config) {
   log_event(
       "listening",
       fmt::format(
-          "{} (port {}, {}, auth {}, transport memory {} MiB)", config.listen, port,
-          config.tls_cert.empty() ? "plaintext" : (config.client_ca.empty() ? "TLS" : "mTLS"),
-          tokens ? fmt::format("on, {} tokens", tokens->size()) : "off", transport_memory >> 20));
+          "{} (port {}, {}, auth {}, transport memory {} MiB, malloc huge pages {})", config.listen,
+          port, config.tls_cert.empty() ? "plaintext" : (config.client_ca.empty() ? "TLS" : "mTLS"),
+          tokens ? fmt::format("on, {} tokens", tokens->size()) : "off", transport_memory >> 20,
+          acsmesh::malloc_asks_for_huge_pages() ? "on" : "off"));
   if (!config.port_file.empty()) {
     std::ofstream(config.port_file + ".tmp") << port << "\n";
     std::rename((config.port_file + ".tmp").c_str(), config.port_file.c_str());
@@ -186,6 +188,9 @@ int serve(const ServerConfig& config) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Huge pages for malloc's large blocks (acsmesh/transparent_huge_pages.hpp); returns only
+  // when it did not restart the server.
+  acsmesh::restart_with_transparent_huge_pages(argv);
   ServerConfig c;
   CLI::App app{"acsmesh-server: the acsmesh gRPC remeshing service (docs/service.md)"};
   app.option_defaults()->always_capture_default()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);

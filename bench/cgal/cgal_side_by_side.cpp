@@ -25,6 +25,7 @@
 #include "acsmesh/polygon_triangulation.hpp"
 #include "acsmesh/quality_report.hpp"
 #include "acsmesh/remesh_pipeline.hpp"
+#include "acsmesh/transparent_huge_pages.hpp"
 
 namespace {
 
@@ -127,7 +128,8 @@ void print_row(const char* who, double seconds, const acsmesh::QualityReport& q)
 }  // namespace
 
 int main(int argc, char** argv) {
-  // As the CLI runs the pipeline (acsmesh/malloc_arenas.hpp).
+  // As the CLI runs the pipeline (acsmesh/transparent_huge_pages.hpp, malloc_arenas.hpp).
+  acsmesh::restart_with_transparent_huge_pages(argv);
   acsmesh::use_one_malloc_arena();
   CLI::App app{"acsmesh beside CGAL isotropic_remeshing at the same triangle count"};
   std::string file;

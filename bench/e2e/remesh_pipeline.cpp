@@ -18,6 +18,7 @@
 #include "acsmesh/malloc_arenas.hpp"
 #include "acsmesh/mesh_io.hpp"
 #include "acsmesh/remesh_pipeline.hpp"
+#include "acsmesh/transparent_huge_pages.hpp"
 
 namespace {
 
@@ -52,7 +53,8 @@ double high_water_mb() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // As the CLI runs the pipeline (acsmesh/malloc_arenas.hpp).
+  // As the CLI runs the pipeline (acsmesh/transparent_huge_pages.hpp, malloc_arenas.hpp).
+  acsmesh::restart_with_transparent_huge_pages(argv);
   acsmesh::use_one_malloc_arena();
   CLI::App app{"Times the whole remeshing pipeline on one mesh"};
   std::string file;

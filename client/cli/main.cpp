@@ -9,9 +9,13 @@
 
 #include "acsmesh/input_error.hpp"
 #include "acsmesh/malloc_arenas.hpp"
+#include "acsmesh/transparent_huge_pages.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
+  // Huge pages for malloc's large blocks: a page fault per 2 MiB, not per 4 KiB
+  // (acsmesh/transparent_huge_pages.hpp). Returns only when it did not restart the program.
+  acsmesh::restart_with_transparent_huge_pages(argv);
   // One job a process: one malloc arena keeps the parallel stages' freed buffers from staying
   // resident in the workers' arenas (acsmesh/malloc_arenas.hpp).
   acsmesh::use_one_malloc_arena();
