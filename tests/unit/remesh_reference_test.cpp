@@ -6,7 +6,10 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <stdexcept>
 
+#include "acsmesh/reference_geometry.hpp"
+#include "acsmesh/triangle_bvh.hpp"
 #include "prep_test_support.hpp"
 #include "remesh_test_support.hpp"
 #include "surface_meshes.hpp"
@@ -204,6 +207,29 @@ TEST(RemeshReference, ThePreparedMeshMayBeFreedOnceThePatchesAreFitted) {
     EXPECT_EQ(a.triangle, b.triangle) << "point " << i;
     EXPECT_EQ(a.on_patch, b.on_patch) << "point " << i;
   }
+}
+
+TEST(RemeshReference, FacetNormalsAreTheOutwardUnitNormalsOfTheInputTriangles) {
+  // Normals are computed from the corners on each call (none are stored): on a sphere each
+  // must be unit length, point outward and be the normal of the triangle's own plane.
+  auto p = testing::uniform_pipeline(testing::icosphere(1.0, 3), 0.1);
+  const ReferenceGeometry& ref = *p.reference;
+  const TriangleBvh& input = ref.input_triangles();
+  ASSERT_EQ(input.triangle_count(), ref.triangle_count());
+  for (std::uint32_t t = 0; t < ref.triangle_count(); ++t) {
+    const auto& c = input.triangle(t);
+    const Eigen::Vector3d a = input.point(c[0]), b = input.point(c[1]), d = input.point(c[2]);
+    const Eigen::Vector3d n = ref.triangle_normal(t);
+    ASSERT_NEAR(n.norm(), 1.0, 1e-12) << "triangle " << t;
+    EXPECT_GT(n.dot((a + b + d) / 3.0), 0.0) << "triangle " << t;
+    EXPECT_NEAR(n.dot(b - a), 0.0, 1e-12) << "triangle " << t;
+    EXPECT_NEAR(n.dot(d - a), 0.0, 1e-12) << "triangle " << t;
+    EXPECT_EQ(n, unit_triangle_normal(a, b, d)) << "triangle " << t;
+  }
+  EXPECT_THROW(ref.triangle_normal(ref.triangle_count()), std::out_of_range);
+  EXPECT_EQ(unit_triangle_normal(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(),
+                                 Eigen::Vector3d(2, 0, 0)),
+            Eigen::Vector3d::Zero());
 }
 
 }  // namespace

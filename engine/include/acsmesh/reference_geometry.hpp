@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "acsmesh/mesh_types.hpp"
 
@@ -66,6 +67,15 @@ struct ReferenceStats {
   double seconds = 0.0;
 };
 
+// Unit normal of triangle a, b, c by the right-hand rule; zero for a degenerate one. The
+// reference and the remesher's inner loops compute input facet normals with it, bit for bit
+// alike.
+inline Eigen::Vector3d unit_triangle_normal(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                            const Eigen::Vector3d& c) {
+  const Eigen::Vector3d n = (b - a).cross(c - a);
+  return n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : n;
+}
+
 class ReferenceGeometry {
  public:
   // Builds patches (a seed polygon and its neighbours each, fitted in parallel) and feature
@@ -108,10 +118,9 @@ class ReferenceGeometry {
   std::uint32_t triangle_count() const;
   // The input triangles (the triangulated mesh's, in its face and corner order) in a BVH.
   const TriangleBvh& input_triangles() const;
-  // Unit normal of input triangle t.
+  // Unit normal of input triangle t (unit_triangle_normal of its corners; computed, not
+  // stored: on bunny_loop2 a stored copy was 27 MB at the remesh's memory peak).
   Eigen::Vector3d triangle_normal(std::uint32_t t) const;
-  // All unit triangle normals, indexed by triangle (for callers that test them in inner loops).
-  std::span<const Eigen::Vector3d> triangle_normals() const;
   // Sum of the unit normals of the input triangles at t's corners, t's own included: the way
   // the surface around t faces. A folded sliver (t turned against all its neighbours) faces
   // against it.

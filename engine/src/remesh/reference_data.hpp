@@ -25,7 +25,7 @@ struct Patch {
 };
 
 struct Curve {
-  std::vector<std::uint32_t> vertices;          // input vertex indices along the chain
+  std::vector<std::uint32_t> vertices;  // input vertex indices along the chain
   // The input triangles on the two sides of each segment: first the one whose winding runs
   // along the chain, then the one across (kNoTriangle where a boundary has no face).
   std::vector<std::array<std::uint32_t, 2>> segment_triangles;
@@ -41,7 +41,6 @@ struct ReferenceGeometry::Data {
   // Input triangles.
   std::vector<Eigen::Vector3d> points;
   std::vector<std::array<std::uint32_t, 3>> triangles;
-  std::vector<Eigen::Vector3d> triangle_normals;
   std::vector<std::uint32_t> vertex_triangle_start, vertex_triangles;  // CSR vertex -> triangles
   std::vector<std::uint32_t> triangle_patch;                           // patch of each
   std::vector<remesh_ops::Patch> patches;
@@ -51,6 +50,11 @@ struct ReferenceGeometry::Data {
   std::vector<std::uint32_t> edge_curve;    // per triangulated edge
   std::vector<std::uint32_t> vertex_curve;  // per triangulated vertex (non-corner feature)
   ReferenceStats stats;
+
+  Eigen::Vector3d triangle_normal(std::uint32_t t) const {
+    const auto& c = triangles[t];
+    return unit_triangle_normal(points[c[0]], points[c[1]], points[c[2]]);
+  }
 
   Data();
   ~Data();

@@ -124,15 +124,10 @@ ReferenceGeometry::ReferenceGeometry(const PreparedMesh& prepared,
   d.points.resize(tm.n_vertices());
   for (auto v : tm.vertices()) d.points[v.idx()] = to_eigen(tm.point(v));
   d.triangles.resize(tm.n_faces());
-  d.triangle_normals.resize(tm.n_faces());
   d.triangle_patch.resize(tm.n_faces());
   for (auto f : tm.faces()) {
     int k = 0;
     for (auto v : tm.fv_range(f)) d.triangles[f.idx()][k++] = static_cast<std::uint32_t>(v.idx());
-    const auto& t = d.triangles[f.idx()];
-    const Eigen::Vector3d n =
-        (d.points[t[1]] - d.points[t[0]]).cross(d.points[t[2]] - d.points[t[0]]);
-    d.triangle_normals[f.idx()] = n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : n;
     d.triangle_patch[f.idx()] = triangles.face_polygon[f.idx()];
   }
   {
@@ -244,13 +239,11 @@ const TriangleBvh& ReferenceGeometry::input_triangles() const {
   return *d_->bvh;
 }
 Eigen::Vector3d ReferenceGeometry::triangle_normal(std::uint32_t t) const {
-  return d_->triangle_normals.at(t);
-}
-std::span<const Eigen::Vector3d> ReferenceGeometry::triangle_normals() const {
-  return d_->triangle_normals;
+  if (t >= d_->triangles.size()) throw std::out_of_range("ReferenceGeometry::triangle_normal");
+  return d_->triangle_normal(t);
 }
 Eigen::Vector3d ReferenceGeometry::surrounding_normal(std::uint32_t t) const {
-  return sum_around_corners(*d_, t, [&](std::uint32_t u) { return d_->triangle_normals[u]; });
+  return sum_around_corners(*d_, t, [&](std::uint32_t u) { return d_->triangle_normal(u); });
 }
 Eigen::Vector3d ReferenceGeometry::surrounding_area_normal(std::uint32_t t) const {
   return sum_around_corners(*d_, t, [&](std::uint32_t u) {

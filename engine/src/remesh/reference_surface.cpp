@@ -92,7 +92,7 @@ SurfaceProjection ReferenceGeometry::closest_on_input(const Eigen::Vector3d& p,
   SurfaceProjection r;
   r.point = best.q;
   r.triangle = best.t;
-  r.normal = best.t != kNoTriangle ? d.triangle_normals[best.t] : Eigen::Vector3d::UnitZ();
+  r.normal = best.t != kNoTriangle ? d.triangle_normal(best.t) : Eigen::Vector3d::UnitZ();
   r.on_patch = false;
   return r;
 }

@@ -21,8 +21,8 @@ RemeshState::RemeshState(TriMesh& m, const ReferenceGeometry& reference,
       feature_chord_tolerance(params.hausdorff_tolerance > 0
                                   ? params.hausdorff_tolerance
                                   : params.feature_chord_relative * reference.diagonal()),
-      triangle_normals(reference.triangle_normals()),
-      input_points(reference.input_points()) {
+      input_points(reference.input_points()),
+      input_triangles(reference.input_triangles()) {
   mesh.request_vertex_status();
   mesh.request_edge_status();
   mesh.request_face_status();
@@ -93,8 +93,8 @@ bool RemeshState::triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b
   for (const VertexData* d : {&da, &db, &dc}) {
     if (n.dot(d->normal) <= 0) return false;
     const bool free_vertex = !d->corner && d->curve == kNoCurve;
-    if (free_vertex && d->triangle < triangle_normals.size() &&
-        n.dot(triangle_normals[d->triangle]) <= 0 &&
+    if (free_vertex && d->triangle < input_triangles.triangle_count() &&
+        n.dot(input_facet_normal(d->triangle)) <= 0 &&
         (!folded_facets_tolerated || n.dot(ref.surrounding_normal(d->triangle)) <= 0)) {
       return false;
     }
@@ -115,7 +115,8 @@ bool RemeshState::triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b
     const Eigen::Vector3d centroid = (a + b + c) / 3.0;
     const SurfaceProjection sp =
         at_feature ? ref.closest_on_input(centroid) : ref.closest_on_input(centroid, da.triangle);
-    if (sp.triangle < triangle_normals.size() && n.dot(triangle_normals[sp.triangle]) < 0 &&
+    if (sp.triangle < input_triangles.triangle_count() &&
+        n.dot(input_facet_normal(sp.triangle)) < 0 &&
         n.dot(ref.surrounding_area_normal(sp.triangle)) < 0) {
       return false;
     }

@@ -15,6 +15,7 @@
 #include "acsmesh/mesh_types.hpp"
 #include "acsmesh/reference_geometry.hpp"
 #include "acsmesh/remesher.hpp"
+#include "acsmesh/triangle_bvh.hpp"
 #include "remesh/change_stamps.hpp"
 
 namespace acsmesh::remesh_ops {
@@ -60,13 +61,19 @@ class RemeshState {
   // Large collapse queues are chosen for ahead in parallel batches (edge_collapse.cpp); false
   // makes every choice in turn, with the same result (tests compare the two).
   bool judge_collapses_ahead = true;
-  std::span<const Eigen::Vector3d> triangle_normals;  // ref.triangle_normals(), looked up often
-  std::span<const Eigen::Vector3d> input_points;      // ref.input_points(): curve chains index it
+  std::span<const Eigen::Vector3d> input_points;  // ref.input_points(): curve chains index it
+  const TriangleBvh& input_triangles;             // ref.input_triangles(), for facet normals
   OpenMesh::VPropHandleT<VertexData> vdata;
   OpenMesh::EPropHandleT<EdgeData> edata;
   // When each vertex last changed and where smoothing and flips failed (change_stamps.hpp);
   // every change in the loop must be stamped here.
   ChangeStamps stamps{mesh};
+
+  // ref.triangle_normal(t), inline for triangle_ok's inner loop.
+  Eigen::Vector3d input_facet_normal(std::uint32_t t) const {
+    const auto& c = input_triangles.triangle(t);
+    return unit_triangle_normal(input_points[c[0]], input_points[c[1]], input_points[c[2]]);
+  }
 
   VertexData& vd(OpenMesh::VertexHandle v) { return mesh.property(vdata, v); }
   const VertexData& vd(OpenMesh::VertexHandle v) const { return mesh.property(vdata, v); }
