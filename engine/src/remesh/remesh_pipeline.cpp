@@ -278,6 +278,10 @@ PipelineOutput run_remesh_pipeline(PolygonSoup soup, const PipelineParameters& p
   out.input = {prepared->mesh.n_vertices(), prepared->mesh.n_faces(), prepared->diagonal};
   times.emplace_back(to_string(PipelineStage::kPrepare), seconds_since(t0));
   reporter.report(PipelineStage::kSources, 0.0);
+  // Preparation's freed temporaries stay resident in the heap while the sources' large arrays
+  // are mapped anew beside them: on bunny_loop2 ~110 MB, the sources and control-space stages'
+  // peak 344 -> 253 MB once they are handed back.
+  release_free_heap_pages();
   out.control_space = build_control_space(*prepared, p, &times);
   out.outcome = remesh_stages(
       *prepared, [&] { prepared.reset(); }, *out.control_space, p, progress);
