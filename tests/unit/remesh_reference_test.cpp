@@ -11,6 +11,7 @@
 #include "acsmesh/reference_geometry.hpp"
 #include "acsmesh/triangle_bvh.hpp"
 #include "prep_test_support.hpp"
+#include "remesh/reference_data.hpp"
 #include "remesh_test_support.hpp"
 #include "surface_meshes.hpp"
 
@@ -230,6 +231,20 @@ TEST(RemeshReference, FacetNormalsAreTheOutwardUnitNormalsOfTheInputTriangles) {
   EXPECT_EQ(unit_triangle_normal(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(),
                                  Eigen::Vector3d(2, 0, 0)),
             Eigen::Vector3d::Zero());
+}
+
+TEST(RemeshReference, TheSparseCurveIndexAnswersAsItsDenseArray) {
+  std::vector<std::uint32_t> dense(1000, kNoCurve);
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<std::uint32_t> at(0, 999), curve(0, 40);
+  for (int i = 0; i < 60; ++i) dense[at(rng)] = curve(rng);
+  dense.front() = 3;
+  dense.back() = 7;
+  const remesh_ops::SparseCurveIndex sparse(dense);
+  for (std::size_t i = 0; i < dense.size(); ++i) EXPECT_EQ(sparse[i], dense[i]) << "index " << i;
+  EXPECT_EQ(sparse[dense.size()], kNoCurve);
+  EXPECT_EQ(sparse[1u << 31], kNoCurve);
+  EXPECT_EQ(remesh_ops::SparseCurveIndex()[0], kNoCurve);
 }
 
 }  // namespace

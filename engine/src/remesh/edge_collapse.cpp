@@ -207,19 +207,33 @@ constexpr std::size_t kBatch = 2048;
 constexpr std::size_t kParallelQueue = 4 * kBatch;
 constexpr std::size_t kChoiceGrain = 64;
 
+// A queued edge in 12 bytes, not std::pair<double, int>'s 16: on a fine start mesh nearly every
+// edge is queued, at the remesh's memory peak (bunny_loop2: 27 -> 20 MB). Same order as the
+// pair's (length, then index).
+#pragma pack(push, 4)
+struct QueuedEdge {
+  double length;
+  int edge;
+  friend bool operator<(const QueuedEdge& a, const QueuedEdge& b) {
+    return a.length < b.length || (!(b.length < a.length) && a.edge < b.edge);
+  }
+};
+#pragma pack(pop)
+static_assert(sizeof(QueuedEdge) == 12);
+
 }  // namespace
 
 std::size_t collapse_short_edges(RemeshState& s) {
   TriMesh& m = s.mesh;
   // Reserved for every edge: on a fine start mesh most edges are short, and growing by doubling
   // would hold the old and new buffers at once at the remesh's memory peak (bunny_loop2: 50 MB
-  // against 27 MB). Pages past the entries actually written are never touched.
-  std::vector<std::pair<double, int>> queue;
+  // against 27 MB, as pairs). Pages past the entries actually written are never touched.
+  std::vector<QueuedEdge> queue;
   queue.reserve(m.n_edges());
   for (auto e : m.edges()) {
     if (m.status(e).deleted()) continue;
     const double l = s.edge_length(e);
-    if (l < collapse_threshold(s, e)) queue.emplace_back(l, e.idx());
+    if (l < collapse_threshold(s, e)) queue.push_back({l, e.idx()});
   }
   // The (length, index) pairs are distinct, so any sort gives the same order.
   tbb::parallel_sort(queue.begin(), queue.end());
@@ -242,12 +256,12 @@ std::size_t collapse_short_edges(RemeshState& s) {
                         [&](const tbb::blocked_range<std::size_t>& r) {
                           for (std::size_t i = r.begin(); i != r.end(); ++i) {
                             choices[i - begin] =
-                                choose_collapse(s, OpenMesh::EdgeHandle(queue[i].second));
+                                choose_collapse(s, OpenMesh::EdgeHandle(queue[i].edge));
                           }
                         });
     }
     for (std::size_t i = begin; i < end; ++i) {
-      const OpenMesh::EdgeHandle e(queue[i].second);
+      const OpenMesh::EdgeHandle e(queue[i].edge);
       if (m.status(e).deleted()) continue;
       const OpenMesh::HalfedgeHandle chosen = ahead && s.stamps.edge_unchanged_since(e, judged)
                                                   ? choices[i - begin]

@@ -14,8 +14,9 @@ namespace acsmesh {
 void ReferenceGeometry::Data::build_curves(const TriMesh& mesh,
                                            const std::vector<std::uint8_t>& edge_flags,
                                            const std::vector<std::uint8_t>& vertex_flags) {
-  edge_curve.assign(mesh.n_edges(), kNoCurve);
-  vertex_curve.assign(mesh.n_vertices(), kNoCurve);
+  // Dense while the walks need them as marks; kept sparse (few edges are features).
+  std::vector<std::uint32_t> edge_curve(mesh.n_edges(), kNoCurve);
+  std::vector<std::uint32_t> vertex_curve(mesh.n_vertices(), kNoCurve);
   auto is_feature = [&](OpenMesh::EdgeHandle e) {
     return (edge_flags[e.idx()] & (kEdgeBoundary | kEdgeSharp)) != 0;
   };
@@ -83,6 +84,8 @@ void ReferenceGeometry::Data::build_curves(const TriMesh& mesh,
     vertex_curve[mesh.from_vertex_handle(h).idx()] = static_cast<std::uint32_t>(curves.size());
     walk(h);
   }
+  edge_curves = remesh_ops::SparseCurveIndex(edge_curve);
+  vertex_curves = remesh_ops::SparseCurveIndex(vertex_curve);
 }
 
 namespace {

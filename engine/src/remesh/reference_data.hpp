@@ -1,6 +1,7 @@
 #pragma once
 // Internal state of ReferenceGeometry shared by its surface and curve halves.
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -32,6 +33,29 @@ struct Curve {
   bool closed = false;
 };
 
+// The curve of each index that has one (kNoCurve for the others), from a dense array: a
+// per-edge array was 6.7 MB on bunny_loop2, alive through the remesh, for its 245 sharp edges.
+class SparseCurveIndex {
+ public:
+  SparseCurveIndex() = default;
+  explicit SparseCurveIndex(const std::vector<std::uint32_t>& dense) {
+    for (std::uint32_t i = 0; i < dense.size(); ++i) {
+      if (dense[i] != kNoCurve) entries_.push_back({i, dense[i]});
+    }
+  }
+  std::uint32_t operator[](std::size_t i) const {
+    const auto it = std::lower_bound(entries_.begin(), entries_.end(), i,
+                                     [](const Entry& e, std::size_t k) { return e.index < k; });
+    return it != entries_.end() && it->index == i ? it->curve : kNoCurve;
+  }
+
+ private:
+  struct Entry {
+    std::uint32_t index, curve;
+  };
+  std::vector<Entry> entries_;  // ascending index
+};
+
 }  // namespace remesh_ops
 
 struct ReferenceGeometry::Data {
@@ -47,8 +71,8 @@ struct ReferenceGeometry::Data {
   std::unique_ptr<TriangleBvh> bvh;  // global closest-point search
   // Curves.
   std::vector<remesh_ops::Curve> curves;
-  std::vector<std::uint32_t> edge_curve;    // per triangulated edge
-  std::vector<std::uint32_t> vertex_curve;  // per triangulated vertex (non-corner feature)
+  remesh_ops::SparseCurveIndex edge_curves;    // by triangulated edge
+  remesh_ops::SparseCurveIndex vertex_curves;  // by triangulated vertex (non-corner feature)
   ReferenceStats stats;
 
   Eigen::Vector3d triangle_normal(std::uint32_t t) const {

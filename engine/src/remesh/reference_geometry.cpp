@@ -216,12 +216,10 @@ ReferenceGeometry::ReferenceGeometry(ReferenceGeometry&&) noexcept = default;
 ReferenceGeometry& ReferenceGeometry::operator=(ReferenceGeometry&&) noexcept = default;
 
 std::uint32_t ReferenceGeometry::curve_of_input_edge(OpenMesh::EdgeHandle e) const {
-  const auto i = static_cast<std::size_t>(e.idx());
-  return i < d_->edge_curve.size() ? d_->edge_curve[i] : kNoCurve;
+  return e.is_valid() ? d_->edge_curves[static_cast<std::size_t>(e.idx())] : kNoCurve;
 }
 std::uint32_t ReferenceGeometry::curve_of_input_vertex(OpenMesh::VertexHandle v) const {
-  const auto i = static_cast<std::size_t>(v.idx());
-  return i < d_->vertex_curve.size() ? d_->vertex_curve[i] : kNoCurve;
+  return v.is_valid() ? d_->vertex_curves[static_cast<std::size_t>(v.idx())] : kNoCurve;
 }
 std::uint32_t ReferenceGeometry::curve_count() const {
   return static_cast<std::uint32_t>(d_->curves.size());
