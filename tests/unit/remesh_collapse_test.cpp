@@ -20,55 +20,29 @@
 namespace acsmesh {
 namespace {
 
-PolygonSoup jittered_wavy_plate(int n) {
-  PolygonSoup soup = testing::flat_grid_plate(n, 1.0 / n);
-  std::uint32_t state = 12345;
-  auto jitter = [&] {  // a small LCG: the same plate on every platform
-    state = state * 1664525u + 1013904223u;
-    return (static_cast<double>(state >> 8) / (1u << 24) - 0.5) * 0.3 / n;
-  };
-  for (Eigen::Vector3d& p : soup.points) {
-    if (p.x() > 0 && p.x() < 1) p.x() += jitter();
-    if (p.y() > 0 && p.y() < 1) p.y() += jitter();
-    p.z() = 0.05 * std::sin(6.0 * p.x()) * std::cos(5.0 * p.y());
-  }
-  return soup;
-}
-
 struct CollapseRun {
   std::size_t collapses = 0;
-  std::vector<Eigen::Vector3d> points;
-  std::vector<std::array<int, 3>> faces;
+  testing::MeshSnapshot mesh;
 };
 
 CollapseRun collapse_once(bool ahead, int threads, double hausdorff) {
   const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-  testing::RemeshPipeline p = testing::uniform_pipeline(jittered_wavy_plate(90), 0.08);
+  testing::RemeshPipeline p = testing::uniform_pipeline(testing::jittered_wavy_plate(90), 0.08);
   RemeshParameters params;
   params.hausdorff_tolerance = hausdorff;
   remesh_ops::RemeshState s(p.triangles.mesh, *p.reference, *p.cs, params);
   remesh_ops::initialise_from_start(s, p.triangles);
-  s.judge_collapses_ahead = ahead;
+  s.judge_ahead = ahead;
   CollapseRun r;
   r.collapses = remesh_ops::collapse_short_edges(s);
   s.compact();
-  for (auto v : s.mesh.vertices()) r.points.push_back(s.pos(v));
-  for (auto f : s.mesh.faces()) {
-    std::array<int, 3> ids{};
-    int k = 0;
-    for (auto v : s.mesh.fv_range(f)) ids[k++] = v.idx();
-    r.faces.push_back(ids);
-  }
+  r.mesh = testing::snapshot(s.mesh);
   return r;
 }
 
 void expect_same(const CollapseRun& a, const CollapseRun& b) {
   EXPECT_EQ(a.collapses, b.collapses);
-  ASSERT_EQ(a.points.size(), b.points.size());
-  for (std::size_t i = 0; i < a.points.size(); ++i) {
-    ASSERT_EQ(a.points[i], b.points[i]) << "vertex " << i;
-  }
-  EXPECT_EQ(a.faces, b.faces);
+  testing::expect_same_mesh(a.mesh, b.mesh);
 }
 
 TEST(RemeshCollapse, JudgingAheadGivesTheMeshOfJudgingInTurn) {
@@ -152,11 +126,11 @@ TEST(RemeshCollapse, TheLinkConditionAnswersAsOpenMesh) {
     add(expect_link_condition_as_openmesh(t.mesh, what));
   }
   // Mid-sweep states: valences far from 6, long edges beside short ones, holes' rims.
-  testing::RemeshPipeline p = testing::uniform_pipeline(jittered_wavy_plate(40), 0.12);
+  testing::RemeshPipeline p = testing::uniform_pipeline(testing::jittered_wavy_plate(40), 0.12);
   RemeshParameters params;
   remesh_ops::RemeshState s(p.triangles.mesh, *p.reference, *p.cs, params);
   remesh_ops::initialise_from_start(s, p.triangles);
-  s.judge_collapses_ahead = false;
+  s.judge_ahead = false;
   remesh_ops::collapse_short_edges(s);
   add(expect_link_condition_as_openmesh(s.mesh, "collapsed plate"));
   EXPECT_GT(total.allowed, 10000u);

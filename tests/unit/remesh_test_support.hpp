@@ -3,9 +3,12 @@
 // uniform size or from the mesh's curvature, triangulation, reference geometry) and property
 // checks on the result (metric lengths, α, closedness, boundary loops).
 
+#include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <set>
@@ -45,6 +48,53 @@ inline PolygonSoup flat_grid_plate(int n, double spacing) {
     }
   }
   return soup;
+}
+
+// flat_grid_plate(n, 1/n) with its inner vertices jittered by up to 15 % of the spacing and
+// bent into waves: most edges are far shorter than the sizes tests ask for, and the grid's
+// symmetry, which ties many tests, is broken.
+inline PolygonSoup jittered_wavy_plate(int n) {
+  PolygonSoup soup = flat_grid_plate(n, 1.0 / n);
+  std::uint32_t state = 12345;
+  auto jitter = [&] {  // a small LCG: the same plate on every platform
+    state = state * 1664525u + 1013904223u;
+    return (static_cast<double>(state >> 8) / (1u << 24) - 0.5) * 0.3 / n;
+  };
+  for (Eigen::Vector3d& p : soup.points) {
+    if (p.x() > 0 && p.x() < 1) p.x() += jitter();
+    if (p.y() > 0 && p.y() < 1) p.y() += jitter();
+    p.z() = 0.05 * std::sin(6.0 * p.x()) * std::cos(5.0 * p.y());
+  }
+  return soup;
+}
+
+// A mesh's points and faces (vertex indices), to compare two runs bit for bit.
+struct MeshSnapshot {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::array<int, 3>> faces;
+};
+
+inline MeshSnapshot snapshot(const TriMesh& m) {
+  MeshSnapshot r;
+  for (auto v : m.vertices()) {
+    if (!m.status(v).deleted()) r.points.push_back(to_eigen(m.point(v)));
+  }
+  for (auto f : m.faces()) {
+    if (m.status(f).deleted()) continue;
+    std::array<int, 3> ids{};
+    int k = 0;
+    for (auto v : m.fv_range(f)) ids[k++] = v.idx();
+    r.faces.push_back(ids);
+  }
+  return r;
+}
+
+inline void expect_same_mesh(const MeshSnapshot& a, const MeshSnapshot& b) {
+  ASSERT_EQ(a.points.size(), b.points.size());
+  for (std::size_t i = 0; i < a.points.size(); ++i) {
+    ASSERT_EQ(a.points[i], b.points[i]) << "vertex " << i;
+  }
+  EXPECT_EQ(a.faces, b.faces);
 }
 
 // Input prepared, with an isotropic control space asking for size h everywhere.

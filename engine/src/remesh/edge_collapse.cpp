@@ -245,7 +245,7 @@ std::size_t collapse_short_edges(RemeshState& s) {
   // kept vertex and that vertex's new ring, which holds every vertex whose ring, valence or
   // incident edges it edited. A choice reads the rings of the edge's ends and the valences of
   // its triangles' apexes, so it stands while none of these four vertices carries a later stamp.
-  const bool ahead = s.judge_collapses_ahead && queue.size() >= kParallelQueue;
+  const bool ahead = s.judge_ahead && queue.size() >= kParallelQueue;
   std::vector<OpenMesh::HalfedgeHandle> choices(ahead ? kBatch : 0);
   std::size_t collapses = 0;
   for (std::size_t begin = 0; begin < queue.size(); begin += kBatch) {

@@ -4,14 +4,20 @@
 // symmetric local optimum such as a grid of right triangles, the valence rule does
 // (Botsch–Kobbelt). The new triangles must stay valid against the reference. Sweeps go in edge
 // index order, for determinism; an edge whose test said no is not tested again until one of
-// its four vertices changes (change_stamps.hpp).
+// its four vertices changes (change_stamps.hpp). On large meshes the tests of a batch of edges
+// run ahead in parallel, against the mesh as the batch starts; in turn, a test whose four
+// vertices changed since is run again, so the flips are those of testing every edge in turn.
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
 #include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "remesh/remesh_state.hpp"
 
@@ -24,11 +30,20 @@ constexpr int kMaxSweeps = 3;
 constexpr double kValenceFlipKeep = 0.8;  // a valence flip keeps at least this share of α
 constexpr double kGoodPair = 0.9;         // α above which the α rule alone cannot gain much
 
+// Edges tested ahead together (see collapse_short_edges); below kParallelEdges every test is
+// made in turn.
+constexpr std::size_t kBatch = 8192;
+constexpr std::size_t kParallelEdges = 8192;
+constexpr std::size_t kGrain = 64;
+
 // Distance of a valence from the regular one (corners are not counted).
 int valence_excess(bool corner, bool boundary, int valence) {
   if (corner) return 0;
   return std::abs(valence - (boundary ? 4 : 6));
 }
+
+// A test's answer kept for its turn.
+enum class Judged : std::uint8_t { kSkip, kNo, kYes };  // kSkip: not testable
 
 }  // namespace
 
@@ -61,15 +76,27 @@ std::size_t flip_edges(RemeshState& s) {
     if (std::isnan(a)) a = s.face_alpha(f);
     return a;
   };
-  // Whether flipping e raises α or evens out the valences (reads only e's four vertices).
-  auto flip_wanted = [&](OpenMesh::EdgeHandle e) {
+  // The same cache while a batch is judged in parallel: two tasks may compute one face's α,
+  // both store the same value (atomically, so the race is defined).
+  auto shared_face_alpha = [&](OpenMesh::FaceHandle f) {
+    std::atomic_ref<double> slot(alpha[f.idx()]);
+    double a = slot.load(std::memory_order_relaxed);
+    if (std::isnan(a)) {
+      a = s.face_alpha(f);
+      slot.store(a, std::memory_order_relaxed);
+    }
+    return a;
+  };
+  // Whether flipping e raises α or evens out the valences (reads only e's four vertices and
+  // the α of its two faces, from alpha_of).
+  auto flip_wanted = [&](OpenMesh::EdgeHandle e, auto&& alpha_of) {
     const auto h = m.halfedge_handle(e, 0), o = m.halfedge_handle(e, 1);
     const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
     const auto c = m.to_vertex_handle(m.next_halfedge_handle(h));
     const auto d = m.to_vertex_handle(m.next_halfedge_handle(o));
     const int now = excess(a, 0) + excess(b, 0) + excess(c, 0) + excess(d, 0);
     const int then = excess(a, -1) + excess(b, -1) + excess(c, 1) + excess(d, 1);
-    const double before = std::min(face_alpha(m.face_handle(h)), face_alpha(m.face_handle(o)));
+    const double before = std::min(alpha_of(m.face_handle(h)), alpha_of(m.face_handle(o)));
     // Good pairs are left alone unless the valences improve (saves most evaluations).
     if (before > kGoodPair && then >= now) return false;
     const Eigen::Vector3d pa = s.pos(a), pb = s.pos(b), pc = s.pos(c), pd = s.pos(d);
@@ -87,33 +114,66 @@ std::size_t flip_edges(RemeshState& s) {
     if (!m.is_flip_ok(e)) return false;
     return s.chord_near_input(pc, pd, s.vd(c).triangle);
   };
+  auto testable = [&](OpenMesh::EdgeHandle e) {
+    return !m.status(e).deleted() && !s.is_feature(e) && !m.is_boundary(e) &&
+           !s.stamps.edge_settled(e);  // nothing the test reads changed since it said no
+  };
+
+  const std::size_t n_edges = m.n_edges();
+  const bool ahead = s.judge_ahead && n_edges >= kParallelEdges;
+  std::vector<Judged> judged(ahead ? kBatch : 0);
   std::size_t flips = 0;
   for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
     std::size_t this_sweep = 0;
-    for (auto e : m.edges()) {
-      if (m.status(e).deleted() || s.is_feature(e) || m.is_boundary(e)) continue;
-      // Nothing the test reads changed since it last said no (change_stamps.hpp).
-      if (s.stamps.edge_settled(e)) continue;
-      if (!flip_wanted(e)) {
-        s.stamps.edge_failed(e);
-        continue;
+    for (std::size_t begin = 0; begin < n_edges; begin += kBatch) {
+      const std::size_t end = std::min(n_edges, begin + kBatch);
+      const ChangeStamps::Moment moment = s.stamps.now();
+      if (ahead) {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end, kGrain),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
+                            for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                              const OpenMesh::EdgeHandle e(static_cast<int>(i));
+                              judged[i - begin] = !testable(e) ? Judged::kSkip
+                                                  : flip_wanted(e, shared_face_alpha) ? Judged::kYes
+                                                                                      : Judged::kNo;
+                            }
+                          });
       }
-      const auto h = m.halfedge_handle(e, 0), o = m.halfedge_handle(e, 1);
-      const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
-      const auto c = m.to_vertex_handle(m.next_halfedge_handle(h));
-      const auto d = m.to_vertex_handle(m.next_halfedge_handle(o));
-      const auto fh = m.face_handle(h), fo = m.face_handle(o);
-      s.stamps.tick();
-      m.flip(e);
-      for (auto v : {a, b, c, d}) s.stamps.changed(v);
-      --valence[a.idx()];
-      --valence[b.idx()];
-      ++valence[c.idx()];
-      ++valence[d.idx()];
-      // The flip keeps the two face handles but gives them new corners.
-      alpha[fh.idx()] = kUnknown;
-      alpha[fo.idx()] = kUnknown;
-      ++this_sweep;
+      // Until the batch's first flip, every answer judged ahead still holds.
+      bool flipped_in_batch = false;
+      for (std::size_t i = begin; i < end; ++i) {
+        const OpenMesh::EdgeHandle e(static_cast<int>(i));
+        bool wanted;
+        if (ahead && (!flipped_in_batch ||
+                      (!m.status(e).deleted() && s.stamps.edge_unchanged_since(e, moment)))) {
+          if (judged[i - begin] == Judged::kSkip) continue;
+          wanted = judged[i - begin] == Judged::kYes;
+        } else {
+          if (!testable(e)) continue;
+          wanted = flip_wanted(e, face_alpha);
+        }
+        if (!wanted) {
+          s.stamps.edge_failed(e);
+          continue;
+        }
+        const auto h = m.halfedge_handle(e, 0), o = m.halfedge_handle(e, 1);
+        const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
+        const auto c = m.to_vertex_handle(m.next_halfedge_handle(h));
+        const auto d = m.to_vertex_handle(m.next_halfedge_handle(o));
+        const auto fh = m.face_handle(h), fo = m.face_handle(o);
+        s.stamps.tick();
+        m.flip(e);
+        for (auto v : {a, b, c, d}) s.stamps.changed(v);
+        --valence[a.idx()];
+        --valence[b.idx()];
+        ++valence[c.idx()];
+        ++valence[d.idx()];
+        // The flip keeps the two face handles but gives them new corners.
+        alpha[fh.idx()] = kUnknown;
+        alpha[fo.idx()] = kUnknown;
+        ++this_sweep;
+        flipped_in_batch = true;
+      }
     }
     flips += this_sweep;
     if (this_sweep == 0) break;

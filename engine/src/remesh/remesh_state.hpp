@@ -58,9 +58,10 @@ class RemeshState {
   double feature_chord_tolerance;  // absolute, see RemeshParameters
   // Set by the cleanup only: triangle_ok judges a folded input facet by the surface around it.
   bool folded_facets_tolerated = false;
-  // Large collapse queues are chosen for ahead in parallel batches (edge_collapse.cpp); false
-  // makes every choice in turn, with the same result (tests compare the two).
-  bool judge_collapses_ahead = true;
+  // Large collapse queues and flip sweeps are judged ahead in parallel batches
+  // (edge_collapse.cpp, edge_flip.cpp); false judges every edge in turn, with the same result
+  // (tests compare the two).
+  bool judge_ahead = true;
   std::span<const Eigen::Vector3d> input_points;  // ref.input_points(): curve chains index it
   const TriangleBvh& input_triangles;             // ref.input_triangles(), for facet normals
   OpenMesh::VPropHandleT<VertexData> vdata;
