@@ -67,9 +67,8 @@ struct ReferenceStats {
   double seconds = 0.0;
 };
 
-// Unit normal of triangle a, b, c by the right-hand rule; zero for a degenerate one. The
-// reference and the remesher's inner loops compute input facet normals with it, bit for bit
-// alike.
+// Unit normal of triangle a, b, c by the right-hand rule; zero for a degenerate one. Every
+// input facet normal of the reference is computed with it, bit for bit alike.
 inline Eigen::Vector3d unit_triangle_normal(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                             const Eigen::Vector3d& c) {
   const Eigen::Vector3d n = (b - a).cross(c - a);

@@ -94,7 +94,7 @@ bool RemeshState::triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b
     if (n.dot(d->normal) <= 0) return false;
     const bool free_vertex = !d->corner && d->curve == kNoCurve;
     if (free_vertex && d->triangle < input_triangles.triangle_count() &&
-        n.dot(input_facet_normal(d->triangle)) <= 0 &&
+        dot_input_facet(n, d->triangle) <= 0 &&
         (!folded_facets_tolerated || n.dot(ref.surrounding_normal(d->triangle)) <= 0)) {
       return false;
     }
@@ -115,8 +115,7 @@ bool RemeshState::triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b
     const Eigen::Vector3d centroid = (a + b + c) / 3.0;
     const SurfaceProjection sp =
         at_feature ? ref.closest_on_input(centroid) : ref.closest_on_input(centroid, da.triangle);
-    if (sp.triangle < input_triangles.triangle_count() &&
-        n.dot(input_facet_normal(sp.triangle)) < 0 &&
+    if (sp.triangle < input_triangles.triangle_count() && dot_input_facet(n, sp.triangle) < 0 &&
         n.dot(ref.surrounding_area_normal(sp.triangle)) < 0) {
       return false;
     }

@@ -70,10 +70,13 @@ class RemeshState {
   // every change in the loop must be stamped here.
   ChangeStamps stamps{mesh};
 
-  // ref.triangle_normal(t), inline for triangle_ok's inner loop.
-  Eigen::Vector3d input_facet_normal(std::uint32_t t) const {
+  // n · the area normal of input triangle t, inline for triangle_ok's inner loop: its sign is
+  // the side of t that n points to (zero for a degenerate t). Only signs are asked for, so the
+  // normal is not normalised (that was 11 % of the collapse sweep on bunny_loop2).
+  double dot_input_facet(const Eigen::Vector3d& n, std::uint32_t t) const {
     const auto& c = input_triangles.triangle(t);
-    return unit_triangle_normal(input_points[c[0]], input_points[c[1]], input_points[c[2]]);
+    const Eigen::Vector3d& a = input_points[c[0]];
+    return n.dot((input_points[c[1]] - a).cross(input_points[c[2]] - a));
   }
 
   VertexData& vd(OpenMesh::VertexHandle v) { return mesh.property(vdata, v); }
