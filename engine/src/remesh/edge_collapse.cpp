@@ -79,6 +79,22 @@ double collapse_shape_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h,
   return worst;
 }
 
+namespace {
+
+// Where the guard's walks for new edge v1-w start: v0's input triangle when v0 lies nearer the
+// edge's midpoint than v1 (and w) do, else v1's. Walks from v1's alone crossed half of every
+// new edge, many input triangles on a start mesh finer than the sizes (bunny_loop2's collapse
+// sweep: 4.3-4.5 -> 3.9 s). A walk's answer can depend on where it starts, so outputs may
+// differ slightly, within the same tolerance.
+std::uint32_t chord_hint(const RemeshState& s, OpenMesh::VertexHandle v0, const Eigen::Vector3d& p1,
+                         const VertexData& d1, const Eigen::Vector3d& pw) {
+  const Eigen::Vector3d mid = 0.5 * (p1 + pw);
+  return (s.pos(v0) - mid).squaredNorm() < (p1 - mid).squaredNorm() ? s.vd(v0).triangle
+                                                                    : d1.triangle;
+}
+
+}  // namespace
+
 bool collapse_stays_near_input(const RemeshState& s, OpenMesh::HalfedgeHandle h) {
   const TriMesh& m = s.mesh;
   const auto v0 = m.from_vertex_handle(h), v1 = m.to_vertex_handle(h);
@@ -96,7 +112,9 @@ bool collapse_stays_near_input(const RemeshState& s, OpenMesh::HalfedgeHandle h)
     if (w == v1) continue;
     const auto e = m.edge_handle(hh);
     const Eigen::Vector3d pw = s.pos(w);
-    if (w != vl && w != vr && !s.chord_near_input(p1, pw, d1.triangle)) return false;
+    if (w != vl && w != vr && !s.chord_near_input(p1, pw, chord_hint(s, v0, p1, d1, pw))) {
+      return false;
+    }
     // v0's other curve edge becomes v1-w: it must not cut the curve.
     if (feature_edge && s.is_feature(e) &&
         !s.feature_chord_ok(s.ed(e).curve, p1, d1, pw, s.vd(w))) {
