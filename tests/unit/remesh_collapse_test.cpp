@@ -5,60 +5,41 @@
 // read-only link condition those choices use must answer as OpenMesh's is_collapse_ok.
 
 #include <gtest/gtest.h>
-#include <tbb/global_control.h>
 
-#include <cmath>
 #include <cstdint>
 
 #include "acsmesh/mesh_io.hpp"
 #include "prep_test_support.hpp"
 #include "remesh/collapse_link_condition.hpp"
 #include "remesh/remesh_state.hpp"
+#include "remesh_plate_run.hpp"
 #include "remesh_test_support.hpp"
 #include "surface_meshes.hpp"
 
 namespace acsmesh {
 namespace {
 
-struct CollapseRun {
-  std::size_t collapses = 0;
-  testing::MeshSnapshot mesh;
-};
-
-CollapseRun collapse_once(bool ahead, int threads, double hausdorff) {
-  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-  testing::RemeshPipeline p = testing::uniform_pipeline(testing::jittered_wavy_plate(90), 0.08);
-  RemeshParameters params;
-  params.hausdorff_tolerance = hausdorff;
-  remesh_ops::RemeshState s(p.triangles.mesh, *p.reference, *p.cs, params);
-  remesh_ops::initialise_from_start(s, p.triangles);
-  s.judge_ahead = ahead;
-  CollapseRun r;
-  r.collapses = remesh_ops::collapse_short_edges(s);
-  s.compact();
-  r.mesh = testing::snapshot(s.mesh);
-  return r;
-}
-
-void expect_same(const CollapseRun& a, const CollapseRun& b) {
-  EXPECT_EQ(a.collapses, b.collapses);
-  testing::expect_same_mesh(a.mesh, b.mesh);
+testing::OperatorRun collapse_once(bool ahead, int threads, double hausdorff) {
+  return testing::run_on_wavy_plate(threads, hausdorff, [ahead](remesh_ops::RemeshState& s) {
+    s.judge_ahead = ahead;
+    return remesh_ops::collapse_short_edges(s);
+  });
 }
 
 TEST(RemeshCollapse, JudgingAheadGivesTheMeshOfJudgingInTurn) {
   // 16 200 triangles, ~24 000 edges of 1/90 against a size of 0.08: the queue is large.
-  const CollapseRun in_turn = collapse_once(false, 1, 0.0);
-  ASSERT_GT(in_turn.collapses, 3000u);
-  expect_same(collapse_once(true, 2, 0.0), in_turn);
-  expect_same(collapse_once(true, 1, 0.0), in_turn);
+  const testing::OperatorRun in_turn = collapse_once(false, 1, 0.0);
+  ASSERT_GT(in_turn.count, 3000u);
+  testing::expect_same_run(collapse_once(true, 2, 0.0), in_turn);
+  testing::expect_same_run(collapse_once(true, 1, 0.0), in_turn);
 }
 
 TEST(RemeshCollapse, JudgingAheadKeepsTheHausdorffGuardsAnswers) {
   // A tolerance below the waves' sagitta at the collapsed sizes: the guard refuses some.
-  const CollapseRun unguarded = collapse_once(false, 1, 0.0);
-  const CollapseRun in_turn = collapse_once(false, 1, 1e-3);
-  ASSERT_LT(in_turn.collapses, unguarded.collapses);
-  expect_same(collapse_once(true, 2, 1e-3), in_turn);
+  const testing::OperatorRun unguarded = collapse_once(false, 1, 0.0);
+  const testing::OperatorRun in_turn = collapse_once(false, 1, 1e-3);
+  ASSERT_LT(in_turn.count, unguarded.count);
+  testing::expect_same_run(collapse_once(true, 2, 1e-3), in_turn);
 }
 
 // Each triangle split into three at its centroid: every old edge's ends then share a third

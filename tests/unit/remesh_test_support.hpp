@@ -3,10 +3,8 @@
 // uniform size or from the mesh's curvature, triangulation, reference geometry) and property
 // checks on the result (metric lengths, α, closedness, boundary loops).
 
-#include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
-#include <array>
 #include <cmath>
 #include <cstdint>
 #include <map>
@@ -66,35 +64,6 @@ inline PolygonSoup jittered_wavy_plate(int n) {
     p.z() = 0.05 * std::sin(6.0 * p.x()) * std::cos(5.0 * p.y());
   }
   return soup;
-}
-
-// A mesh's points and faces (vertex indices), to compare two runs bit for bit.
-struct MeshSnapshot {
-  std::vector<Eigen::Vector3d> points;
-  std::vector<std::array<int, 3>> faces;
-};
-
-inline MeshSnapshot snapshot(const TriMesh& m) {
-  MeshSnapshot r;
-  for (auto v : m.vertices()) {
-    if (!m.status(v).deleted()) r.points.push_back(to_eigen(m.point(v)));
-  }
-  for (auto f : m.faces()) {
-    if (m.status(f).deleted()) continue;
-    std::array<int, 3> ids{};
-    int k = 0;
-    for (auto v : m.fv_range(f)) ids[k++] = v.idx();
-    r.faces.push_back(ids);
-  }
-  return r;
-}
-
-inline void expect_same_mesh(const MeshSnapshot& a, const MeshSnapshot& b) {
-  ASSERT_EQ(a.points.size(), b.points.size());
-  for (std::size_t i = 0; i < a.points.size(); ++i) {
-    ASSERT_EQ(a.points[i], b.points[i]) << "vertex " << i;
-  }
-  EXPECT_EQ(a.faces, b.faces);
 }
 
 // Input prepared, with an isotropic control space asking for size h everywhere.
