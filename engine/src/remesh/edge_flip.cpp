@@ -71,14 +71,9 @@ std::size_t flip_edges(RemeshState& s) {
   };
   constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> alpha(m.n_faces(), kUnknown);
+  // While a batch is judged in parallel two tasks may compute one face's α: both store the same
+  // value, through atomic_ref so that the race is defined (relaxed: plain moves on x86).
   auto face_alpha = [&](OpenMesh::FaceHandle f) {
-    double& a = alpha[f.idx()];
-    if (std::isnan(a)) a = s.face_alpha(f);
-    return a;
-  };
-  // The same cache while a batch is judged in parallel: two tasks may compute one face's α,
-  // both store the same value (atomically, so the race is defined).
-  auto shared_face_alpha = [&](OpenMesh::FaceHandle f) {
     std::atomic_ref<double> slot(alpha[f.idx()]);
     double a = slot.load(std::memory_order_relaxed);
     if (std::isnan(a)) {
@@ -88,15 +83,15 @@ std::size_t flip_edges(RemeshState& s) {
     return a;
   };
   // Whether flipping e raises α or evens out the valences (reads only e's four vertices and
-  // the α of its two faces, from alpha_of).
-  auto flip_wanted = [&](OpenMesh::EdgeHandle e, auto&& alpha_of) {
+  // the α of its two faces).
+  auto flip_wanted = [&](OpenMesh::EdgeHandle e) {
     const auto h = m.halfedge_handle(e, 0), o = m.halfedge_handle(e, 1);
     const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
     const auto c = m.to_vertex_handle(m.next_halfedge_handle(h));
     const auto d = m.to_vertex_handle(m.next_halfedge_handle(o));
     const int now = excess(a, 0) + excess(b, 0) + excess(c, 0) + excess(d, 0);
     const int then = excess(a, -1) + excess(b, -1) + excess(c, 1) + excess(d, 1);
-    const double before = std::min(alpha_of(m.face_handle(h)), alpha_of(m.face_handle(o)));
+    const double before = std::min(face_alpha(m.face_handle(h)), face_alpha(m.face_handle(o)));
     // Good pairs are left alone unless the valences improve (saves most evaluations).
     if (before > kGoodPair && then >= now) return false;
     const Eigen::Vector3d pa = s.pos(a), pb = s.pos(b), pc = s.pos(c), pd = s.pos(d);
@@ -133,9 +128,9 @@ std::size_t flip_edges(RemeshState& s) {
                           [&](const tbb::blocked_range<std::size_t>& r) {
                             for (std::size_t i = r.begin(); i != r.end(); ++i) {
                               const OpenMesh::EdgeHandle e(static_cast<int>(i));
-                              judged[i - begin] = !testable(e) ? Judged::kSkip
-                                                  : flip_wanted(e, shared_face_alpha) ? Judged::kYes
-                                                                                      : Judged::kNo;
+                              judged[i - begin] = !testable(e)     ? Judged::kSkip
+                                                  : flip_wanted(e) ? Judged::kYes
+                                                                   : Judged::kNo;
                             }
                           });
       }
@@ -150,7 +145,7 @@ std::size_t flip_edges(RemeshState& s) {
           wanted = judged[i - begin] == Judged::kYes;
         } else {
           if (!testable(e)) continue;
-          wanted = flip_wanted(e, face_alpha);
+          wanted = flip_wanted(e);
         }
         if (!wanted) {
           s.stamps.edge_failed(e);
