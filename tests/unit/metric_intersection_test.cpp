@@ -52,29 +52,6 @@ TEST(MetricIntersection, IsCommutative) {
   }
 }
 
-// INT insertion calls the two halves itself to reuse a source's frame; they must give exactly
-// intersect(), and both branches must be reached (nested pairs, and crossing ones).
-TEST(MetricIntersection, ItsTwoHalvesGiveExactlyTheSameMetric) {
-  MetricSampler rs(107);
-  int trivial = 0, crossing = 0;
-  for (int i = 0; i < kCases; ++i) {
-    const Metric a = rs.any_metric();
-    // Every third pair is nested: b asks for smaller sizes than a in every direction.
-    const Metric b = i % 3 == 0 ? Metric::from_length_form(0.5 * a.length_form()) : rs.any_metric();
-    const Metric whole = intersect(a, b);
-    Metric out;
-    if (intersect_trivially(a, b, out)) {
-      ++trivial;
-    } else {
-      out = intersect_crossing(a.frame(), b.frame());
-      ++crossing;
-    }
-    ASSERT_TRUE(out == whole) << "case " << i;
-  }
-  EXPECT_GE(trivial, kCases / 3);
-  EXPECT_GT(crossing, kCases / 3);
-}
-
 TEST(MetricIntersection, IsIdempotent) {
   MetricSampler rs(103);
   for (int i = 0; i < kCases; ++i) {

@@ -125,5 +125,24 @@ TEST(Metric, SpdProblemNamesWhatIsWrong) {
   EXPECT_EQ(Metric::isotropic(2.0).problem(), "");
 }
 
+// spd_problem accepts at once what a shifted pivot test proves positive definite and asks the
+// eigen solver about the rest: near its 1e-8 shift, on either side, the answers must be the
+// eigenvalue's (rotated, so that no diagonal entry gives the answer away).
+TEST(Metric, SpdProblemJudgesNearlySingularMatricesByTheirSmallestEigenvalue) {
+  testing::MetricSampler rs(121);
+  for (int i = 0; i < 2000; ++i) {
+    const double smallest = (i % 2 ? 1.0 : -1.0) * rs.log_uniform(1e-14, 1e-6);
+    const Eigen::Matrix3d r = rs.rotation();
+    Eigen::Matrix3d a =
+        r * Eigen::Vector3d(smallest, rs.log_uniform(1e-3, 1.0), 1.0).asDiagonal() * r.transpose();
+    a = 0.5 * (a + a.transpose()).eval();
+    const bool valid = spd_problem(a).empty();
+    // Rounding of the rotated matrix blurs eigenvalues within ~1e-15 of 0; judge beyond that.
+    if (std::abs(smallest) > 1e-13) {
+      EXPECT_EQ(valid, smallest > 0.0) << "case " << i;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace acsmesh

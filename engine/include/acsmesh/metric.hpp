@@ -26,6 +26,21 @@ struct MetricFrame {
   Eigen::Matrix3d directions;  // column i is the direction of sizes[i]; det = +1
 };
 
+// True when the symmetric a is positive definite by the three pivots of its LDLᵀ
+// factorization: closed form, no eigenvalue (whose closed form costs trigonometric calls).
+// Cholesky is backward stable, so the answer is exact for a perturbation of a of norm ~eps·‖a‖.
+// False for a non-finite a.
+inline bool ldlt_pivots_positive(const Eigen::Matrix3d& a) {
+  const double d0 = a(0, 0);
+  if (!(d0 > 0.0)) return false;
+  const double l10 = a(1, 0) / d0, l20 = a(2, 0) / d0;
+  const double d1 = a(1, 1) - l10 * a(1, 0);
+  if (!(d1 > 0.0)) return false;
+  const double a21 = a(2, 1) - l20 * a(1, 0);
+  const double d2 = a(2, 2) - l20 * a(2, 0) - a21 * a21 / d1;
+  return d2 > 0.0;
+}
+
 // Why a matrix is not a valid metric (either form): empty when finite, symmetric within
 // symmetry_tol·max|a_ij| and positive definite; otherwise a short reason for the user.
 std::string spd_problem(const Eigen::Matrix3d& a, double symmetry_tol = 1e-10);

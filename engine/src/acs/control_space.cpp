@@ -31,8 +31,8 @@ void ControlSpaceParameters::validate() const {
     bad_parameter("h_max", "must be finite and > 0, got " + num(h_max));
   }
   if (!std::isfinite(h_min) || !(h_min > 0.0) || !(h_min <= h_max)) {
-    bad_parameter("h_min", "must satisfy 0 < h_min <= h_max = " + num(h_max) + ", got " +
-                               num(h_min));
+    bad_parameter("h_min",
+                  "must satisfy 0 < h_min <= h_max = " + num(h_max) + ", got " + num(h_min));
   }
   if (!std::isfinite(beta) || !(beta > 1.0)) {
     bad_parameter("beta", "gradation ratio must be finite and > 1, got " + num(beta));
@@ -44,8 +44,8 @@ void ControlSpaceParameters::validate() const {
     bad_parameter("split_length", "must be finite and > 0, got " + num(split_length));
   }
   if (max_depth < 0 || max_depth > 15) {
-    bad_parameter("max_depth", "must be in [0, 15] (21-bit lattice), got " +
-                                   std::to_string(max_depth));
+    bad_parameter("max_depth",
+                  "must be in [0, 15] (21-bit lattice), got " + std::to_string(max_depth));
   }
   if (root_cells < 1 || root_cells > 32 * 32 * 32) {
     bad_parameter("root_cells", "must be in [1, 32768], got " + std::to_string(root_cells));
@@ -79,18 +79,18 @@ void validate_sources(std::span<const MetricSource> sources, const Eigen::Aligne
   const double diag = box.diagonal().norm();
   for (std::size_t i = 0; i < sources.size(); ++i) {
     const MetricSource& s = sources[i];
-    const std::string where = "source " + std::to_string(i);
+    const auto where = [i] { return "source " + std::to_string(i); };
     if (!s.position.allFinite()) {
-      throw InputError(InputError::Kind::kNonFinite, "metric sources", where,
+      throw InputError(InputError::Kind::kNonFinite, "metric sources", where(),
                        "position has a NaN or infinite coordinate");
     }
     if (!s.metric.length_form().allFinite()) {
-      throw InputError(InputError::Kind::kNonFinite, "metric sources", where,
+      throw InputError(InputError::Kind::kNonFinite, "metric sources", where(),
                        "metric has a NaN or infinite entry");
     }
     const std::string why = s.metric.problem();
     if (!why.empty()) {
-      throw InputError(InputError::Kind::kInvalidParameter, "metric sources", where,
+      throw InputError(InputError::Kind::kInvalidParameter, "metric sources", where(),
                        "metric is not a valid length form: " + why);
     }
     const double out = box.exteriorDistance(s.position);
@@ -98,7 +98,7 @@ void validate_sources(std::span<const MetricSource> sources, const Eigen::Aligne
       std::ostringstream m;
       m << "position (" << s.position.x() << ", " << s.position.y() << ", " << s.position.z()
         << ") lies " << out << " outside the control-space box, more than its diagonal " << diag;
-      throw InputError(InputError::Kind::kInvalidParameter, "metric sources", where, m.str());
+      throw InputError(InputError::Kind::kInvalidParameter, "metric sources", where(), m.str());
     }
   }
 }

@@ -7,7 +7,6 @@
 
 #include <array>
 #include <cmath>
-#include <optional>
 
 #include "acsmesh/metric_clamp.hpp"
 #include "acsmesh/metric_intersection.hpp"
@@ -44,30 +43,13 @@ struct NodeIntersections {
   std::array<bool, 27> known{};
 };
 
-// The source's frame, computed on the first intersection that needs one (a node inside the
-// source, or containing it, needs none), then shared by the others: up to 27 nodes a leaf.
-class SourceFrame {
- public:
-  explicit SourceFrame(const Metric& metric) : metric_(metric) {}
-  Metric intersect_with(const Metric& node) {
-    Metric out;
-    if (intersect_trivially(node, metric_, out)) return out;
-    if (!frame_) frame_ = metric_.frame();
-    return intersect_crossing(node.frame(), *frame_);
-  }
-
- private:
-  const Metric& metric_;
-  std::optional<MetricFrame> frame_;
-};
-
 // True when intersecting the source into some real node of the leaf would change that node by
 // δ_T > split_delta. Deciding on the nodes, not on the value interpolated at the source, keeps
 // a fine source from being written into the far corners of a large leaf whose interpolated
 // value happens to be close to it already (that over-refined whole leaves and made INT depend
 // on the order of nearly equal sources).
 bool changes_any_node(const OctreeData& d, std::int32_t leaf, const PreparedSource& s,
-                      SourceFrame& frame, NodeIntersections& cut) {
+                      NodeIntersections& cut) {
   std::array<std::int32_t, 27> nodes;
   const int count = real_nodes(d, leaf, nodes);
   cut.known.fill(false);
@@ -77,7 +59,7 @@ bool changes_any_node(const OctreeData& d, std::int32_t leaf, const PreparedSour
     // source's, so the intersection leaves the node as it is.
     if ((s.tinv * tn).squaredNorm() <= 1.0) continue;
     const Metric m = Metric::from_length_form(tn);
-    cut.value[i] = frame.intersect_with(m);
+    cut.value[i] = intersect(m, s.metric);
     cut.known[i] = true;
     if (nonconformity_length_form(m, cut.value[i]) > d.params.split_delta) return true;
   }
@@ -100,18 +82,16 @@ PreparedSource prepare_source_int(const OctreeData& d, const MetricSource& s) {
 InsertResult insert_source_int(OctreeData& d, const PreparedSource& s,
                                std::vector<std::int32_t>& touched) {
   InsertResult r;
-  const Metric& ms = s.metric;
   const Eigen::Matrix3d& tinv = s.tinv;
   std::int32_t leaf = d.locate(s.g);
   NodeIntersections cut;
-  SourceFrame frame(ms);
   bool reuse = false;  // cut holds the final leaf's intersections
   while (d.cells[leaf].level < d.params.max_depth) {
     const double size = OctreeData::cell_size(d.cells[leaf].level);
     double side = 0.0;
     for (int k = 0; k < 3; ++k) side = std::max(side, tinv.col(k).norm() * size * d.unit(k));
     if (side <= d.params.split_length) break;
-    if (!changes_any_node(d, leaf, s, frame, cut)) {
+    if (!changes_any_node(d, leaf, s, cut)) {
       reuse = true;
       break;
     }
@@ -127,7 +107,7 @@ InsertResult insert_source_int(OctreeData& d, const PreparedSource& s,
       m = cut.value[i];
     } else {
       if ((tinv * d.t[n]).squaredNorm() <= kSurelyInside) continue;
-      m = frame.intersect_with(Metric::from_length_form(d.t[n]));
+      m = intersect(Metric::from_length_form(d.t[n]), s.metric);
     }
     if ((m.length_form() - d.t[n]).norm() > 1e-15 * d.t[n].norm()) {
       d.set_node(n, m.length_form());

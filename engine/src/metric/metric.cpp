@@ -28,7 +28,11 @@ std::string spd_problem(const Eigen::Matrix3d& a, double symmetry_tol) {
     return s.str();
   }
   // Scale first so that tiny or huge metrics are judged by their shape only.
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(symmetrized(a) / scale, Eigen::EigenvaluesOnly);
+  // λmin > 1e-8 for certain when a − 1e-8·I passes the pivot test (its error is ~eps): sources
+  // are validated one by one, and this spares an eigendecomposition each.
+  const Eigen::Matrix3d shape = symmetrized(a) / scale;
+  if (ldlt_pivots_positive(shape - 1e-8 * Eigen::Matrix3d::Identity())) return {};
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(shape, Eigen::EigenvaluesOnly);
   if (es.info() != Eigen::Success) return "eigen solver did not converge";
   if (!(es.eigenvalues()(0) > 0.0)) {
     std::ostringstream s;

@@ -3,15 +3,31 @@
 #include <algorithm>
 #include <cmath>
 
+#include "well_conditioned_inverse.hpp"
+
 namespace acsmesh {
 
 namespace {
+
+// δ on the length forms from T and cofactor T⁻¹ directly, for well-conditioned metrics (INT
+// insertion decides every split with it): no eigendecomposition, and the products T⁻¹·T are
+// scale free, so nothing needs rescaling.
+double delta_of_length_forms(const Eigen::Matrix3d& ta, const Eigen::Matrix3d& ta_inv,
+                             const Eigen::Matrix3d& tb, const Eigen::Matrix3d& tb_inv) {
+  const Eigen::Matrix3d r = ta_inv * tb + tb_inv * ta - 2.0 * Eigen::Matrix3d::Identity();
+  return r.norm();
+}
 
 // ‖A⁻¹B + B⁻¹A − 2I‖_F with A = R1·diag(h1^p)·R1ᵀ, B = R2·diag(h2^p)·R2ᵀ (p = 1 for T, −2 for
 // M). The Frobenius norm is not similarity invariant, so the products are formed as defined;
 // only the common scale is removed first (δ is scale free) to keep powers of h in range.
 double delta(const Metric& a, const Metric& b, double p) {
   if (a == b) return 0.0;
+  Eigen::Matrix3d ta_inv, tb_inv;
+  if (p == 1.0 && well_conditioned_inverse(a.length_form(), ta_inv) &&
+      well_conditioned_inverse(b.length_form(), tb_inv)) {
+    return delta_of_length_forms(a.length_form(), ta_inv, b.length_form(), tb_inv);
+  }
   const MetricFrame fa = a.frame();
   const MetricFrame fb = b.frame();
   const double s =
