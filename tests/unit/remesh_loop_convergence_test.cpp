@@ -12,20 +12,24 @@ using remesh_ops::LoopConvergence;
 TEST(LoopConvergence, StopsWhenAlmostNoEdgeChanges) {
   LoopConvergence c;
   EXPECT_FALSE(c.done_after(5000, 40000));
-  EXPECT_TRUE(c.done_after(40, 40000));  // 0.1 % of the edges
+  EXPECT_TRUE(c.done_after(80, 40000));  // 0.2 % of the edges
+  LoopConvergence d;
+  EXPECT_FALSE(d.done_after(81, 40000));
 }
 
 TEST(LoopConvergence, KeepsGoingWhileTheCountFalls) {
   LoopConvergence c;
-  // camelhead's counts at --hausdorff 1e-3: each pass removes a third or more.
-  EXPECT_FALSE(c.done_after(12518, 41830));
-  EXPECT_FALSE(c.done_after(3896, 46372));
-  EXPECT_FALSE(c.done_after(374, 46240));
-  EXPECT_FALSE(c.done_after(176, 46222));
-  EXPECT_FALSE(c.done_after(114, 46156));
-  // 85 after 114 still falls by a quarter; 86 after 85 oscillates.
-  EXPECT_FALSE(c.done_after(85, 46135));
-  EXPECT_TRUE(c.done_after(86, 46123));
+  // camelhead's counts at --hausdorff 1e-3: each pass removes half or more, until 0.1 %.
+  EXPECT_FALSE(c.done_after(9042, 27244));
+  EXPECT_FALSE(c.done_after(1077, 27211));
+  EXPECT_FALSE(c.done_after(137, 27094));
+  EXPECT_FALSE(c.done_after(62, 27070));  // 0.23 %
+  EXPECT_TRUE(c.done_after(28, 27064));
+  // Above 0.2 % a count that falls by a tenth goes on; one that does not has stalled.
+  LoopConvergence d;
+  EXPECT_FALSE(d.done_after(114, 46156));
+  EXPECT_FALSE(d.done_after(100, 46135));
+  EXPECT_TRUE(d.done_after(101, 46123));
 }
 
 TEST(LoopConvergence, AStallOnManyEdgesIsNotConvergence) {
@@ -39,7 +43,7 @@ TEST(LoopConvergence, AStallOnManyEdgesIsNotConvergence) {
 
 TEST(LoopConvergence, TheFirstPassCannotStall) {
   LoopConvergence c;
-  EXPECT_FALSE(c.done_after(200, 100000));  // 0.2 %: no previous pass to compare with
+  EXPECT_FALSE(c.done_after(300, 100000));  // 0.3 %: no previous pass to compare with
 }
 
 }  // namespace

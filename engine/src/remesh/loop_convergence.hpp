@@ -7,8 +7,10 @@ namespace acsmesh::remesh_ops {
 
 class LoopConvergence {
  public:
-  // Converged when (almost) no edge is out of bounds.
-  static constexpr double kConvergedShare = 1e-3;
+  // Converged when (almost) no edge is out of bounds. 0.2 %: a pass below it changes about as
+  // much as the final refinement and cleanup do, and costs a whole-mesh sweep of every
+  // operator (docs/remeshing.md).
+  static constexpr double kConvergedShare = 2e-3;
   // Or stalled: below kStallShare of the edges, a pass that removes less than kStallDrop of the
   // previous pass's count is oscillating (the same few edges split and collapse again where the
   // metric varies fast), and more passes only repeat the whole-mesh sweeps around them.
