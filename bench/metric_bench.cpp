@@ -42,6 +42,22 @@ const Pool& pool() {
   return p;
 }
 
+// Metrics as the pipeline makes them: anisotropy capped at γa = 2, sizes over four decades.
+std::vector<Metric> pipeline_like_metrics() {
+  std::mt19937_64 rng(43);
+  std::normal_distribution<> g;
+  std::uniform_real_distribution<> lh(std::log(1e-3), std::log(10.0));
+  std::uniform_real_distribution<> ratio(0.0, std::log(2.0));
+  std::vector<Metric> out;
+  for (int i = 0; i < 1024; ++i) {
+    const Eigen::Quaterniond q(g(rng), g(rng), g(rng), g(rng));
+    const double lo = std::exp(lh(rng));
+    const Eigen::Vector3d h(lo, lo * std::exp(ratio(rng)), lo * std::exp(ratio(rng)));
+    out.push_back(Metric::from_sizes(h, q.normalized().toRotationMatrix()));
+  }
+  return out;
+}
+
 void BM_Intersect(benchmark::State& state) {
   const Pool& p = pool();
   std::size_t i = 0;
@@ -52,6 +68,31 @@ void BM_Intersect(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_Intersect);
+
+// Pairs neither of which contains the other, with anisotropy ≤ 2: the fast path on the length
+// forms that INT insertion takes.
+void BM_IntersectCrossingWellConditioned(benchmark::State& state) {
+  static const std::vector<std::pair<Metric, Metric>> pairs = [] {
+    const std::vector<Metric> m = pipeline_like_metrics();
+    std::vector<std::pair<Metric, Metric>> out;
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      for (std::size_t j = i + 1; j < m.size() && out.size() < 1024; j += 97) {
+        if (!acsmesh::metric_contains(m[i], m[j]) && !acsmesh::metric_contains(m[j], m[i])) {
+          out.emplace_back(m[i], m[j]);
+        }
+      }
+    }
+    return out;
+  }();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto& [a, b] = pairs[i % pairs.size()];
+    benchmark::DoNotOptimize(acsmesh::intersect(a, b));
+    ++i;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_IntersectCrossingWellConditioned);
 
 void BM_MetricLength(benchmark::State& state) {
   const Pool& p = pool();
