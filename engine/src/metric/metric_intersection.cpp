@@ -3,8 +3,8 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
+#include "fast_path_condition.hpp"
 #include "left_singular_vectors.hpp"
-#include "well_conditioned_inverse.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -78,12 +78,14 @@ Metric intersect(const Metric& m1, const Metric& m2) {
   // m1 == m2 gives exact idempotence, and is a cheap common case; one metric inside the
   // other is the common case in gradation smoothing and insertion.
   if (m1 == m2) return m1;
-  Eigen::Matrix3d t1_inverse, t2_inverse;
-  const bool fast = well_conditioned_inverse(m1.length_form(), t1_inverse) &
-                    well_conditioned_inverse(m2.length_form(), t2_inverse);
+  const Eigen::Matrix3d t2_inverse = m2.length_form().inverse();
   if (contains(t2_inverse, m1)) return m1;
+  const Eigen::Matrix3d t1_inverse = m1.length_form().inverse();
   if (contains(t1_inverse, m2)) return m2;
-  if (fast) return intersect_length_forms(m1.length_form(), t2_inverse);
+  if (well_conditioned(m1.length_form(), t1_inverse) &&
+      well_conditioned(m2.length_form(), t2_inverse)) {
+    return intersect_length_forms(m1.length_form(), t2_inverse);
+  }
   return intersect_in_frames(m1.frame(), m2.frame());
 }
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "well_conditioned_inverse.hpp"
+#include "fast_path_condition.hpp"
 
 namespace acsmesh {
 
@@ -23,10 +23,12 @@ double delta_of_length_forms(const Eigen::Matrix3d& ta, const Eigen::Matrix3d& t
 // only the common scale is removed first (δ is scale free) to keep powers of h in range.
 double delta(const Metric& a, const Metric& b, double p) {
   if (a == b) return 0.0;
-  Eigen::Matrix3d ta_inv, tb_inv;
-  if (p == 1.0 && well_conditioned_inverse(a.length_form(), ta_inv) &&
-      well_conditioned_inverse(b.length_form(), tb_inv)) {
-    return delta_of_length_forms(a.length_form(), ta_inv, b.length_form(), tb_inv);
+  if (p == 1.0) {
+    const Eigen::Matrix3d ta_inv = a.length_form().inverse();
+    const Eigen::Matrix3d tb_inv = b.length_form().inverse();
+    if (well_conditioned(a.length_form(), ta_inv) && well_conditioned(b.length_form(), tb_inv)) {
+      return delta_of_length_forms(a.length_form(), ta_inv, b.length_form(), tb_inv);
+    }
   }
   const MetricFrame fa = a.frame();
   const MetricFrame fb = b.frame();
