@@ -220,8 +220,10 @@ OpenMesh::HalfedgeHandle choose_collapse(const RemeshState& s, OpenMesh::EdgeHan
 
 // Queue entries chosen for together, in parallel, against the mesh as the batch starts.
 // Batches are small against a large mesh, so most choices still hold when their turn comes;
-// below kParallelQueue entries every choice is made in turn.
-constexpr std::size_t kBatch = 2048;
+// below kParallelQueue entries every choice is made in turn. bunny_loop2's sweeps choose again
+// in turn for 170 k of their 674 k live entries with batches of 2 048, 109 k with 1 024 and
+// 67 k with 512; 1 024 and 512 are equally fast (collapses 4.0 -> 3.6 s).
+constexpr std::size_t kBatch = 1024;
 constexpr std::size_t kParallelQueue = 4 * kBatch;
 constexpr std::size_t kChoiceGrain = 64;
 
@@ -273,8 +275,11 @@ std::size_t collapse_short_edges(RemeshState& s) {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end, kChoiceGrain),
                         [&](const tbb::blocked_range<std::size_t>& r) {
                           for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                            choices[i - begin] =
-                                choose_collapse(s, OpenMesh::EdgeHandle(queue[i].edge));
+                            // Collapses of earlier batches removed it: its turn skips it
+                            // (bunny_loop2's first pass: 60 % of the entries judged ahead).
+                            const OpenMesh::EdgeHandle e(queue[i].edge);
+                            if (m.status(e).deleted()) continue;
+                            choices[i - begin] = choose_collapse(s, e);
                           }
                         });
     }
