@@ -9,7 +9,8 @@
 namespace acsmesh {
 
 // Largest ‖T‖_F·‖T⁻¹‖_F (an upper bound on κ₂(T) = h_max/h_min) the fast paths accept.
-// Their errors grow like eps·κ^1.3 (1e-12 at this bound); beyond it the callers use frames.
+// Their errors grow faster than eps·κ (~4e-12 at this bound against the graded frame path,
+// 1e-10 at 1e4, O(1) at 1e8: docs/metric.md); beyond it the callers use frames.
 constexpr double kFastPathCondition = 1e3;
 
 // True when T⁻¹ = t_inverse (by cofactors: t.inverse()) is accurate enough for a fast path:
