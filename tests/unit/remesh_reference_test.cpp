@@ -95,7 +95,8 @@ TEST(RemeshReference, LocalSearchFromAHintMatchesTheGlobalSearch) {
 }
 
 // near_input stops at the first triangle within the tolerance; its answer must still be the
-// one the full descent gives, also at tolerances right at the found distance.
+// one the full descent gives, also at tolerances right at the found distance, and the triangle
+// it reports (the next walk's hint) must be one within the tolerance.
 TEST(RemeshReference, NearInputAgreesWithTheClosestPoint) {
   auto p = testing::uniform_pipeline(testing::icosphere(1.0, 3, 0.2), 0.1);
   const ReferenceGeometry& ref = *p.reference;
@@ -109,7 +110,16 @@ TEST(RemeshReference, NearInputAgreesWithTheClosestPoint) {
     const std::uint32_t hint = i % 3 == 0 ? kNoTriangle : tri(rng);
     const double d = (ref.closest_on_input(q, hint).point - q).norm();
     for (double tol : {0.5 * d, d, std::nextafter(d, 0.0), 1.5 * d, 1e-3, 0.05}) {
-      EXPECT_EQ(ref.near_input(q, tol, hint), d <= tol) << "point " << i << " tolerance " << tol;
+      std::uint32_t found = kNoTriangle;
+      const bool near = ref.near_input(q, tol, hint, &found);
+      EXPECT_EQ(near, d <= tol) << "point " << i << " tolerance " << tol;
+      if (!near) continue;
+      const TriangleBvh& input = ref.input_triangles();
+      ASSERT_LT(found, input.triangle_count()) << "point " << i;
+      const auto& t = input.triangle(found);
+      const SurfacePoint on = closest_point_on_triangle(q, input.points()[t[0]],
+                                                        input.points()[t[1]], input.points()[t[2]]);
+      EXPECT_LE(std::sqrt(on.squared_distance), tol) << "point " << i << " tolerance " << tol;
     }
   }
 }

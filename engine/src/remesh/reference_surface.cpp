@@ -60,7 +60,24 @@ bool descend(const Data& d, const Eigen::Vector3d& p, std::uint32_t hint, Candid
       if (done[i] == ct[0] || done[i] == ct[1] || done[i] == ct[2]) done[kept++] = done[i];
     }
     n_done = kept;
-    for (std::uint32_t v : ct) {
+    // The corner nearest p first: a walk that may stop early finds a near triangle sooner,
+    // and the triangles a whole step evaluates are the same in any order.
+    std::array<std::uint32_t, 3> corners = ct;
+    std::array<double, 3> d2;
+    for (int i = 0; i < 3; ++i) d2[i] = (d.points[corners[i]] - p).squaredNorm();
+    if (d2[1] < d2[0]) {
+      std::swap(d2[0], d2[1]);
+      std::swap(corners[0], corners[1]);
+    }
+    if (d2[2] < d2[1]) {
+      std::swap(d2[1], d2[2]);
+      std::swap(corners[1], corners[2]);
+    }
+    if (d2[1] < d2[0]) {
+      std::swap(d2[0], d2[1]);
+      std::swap(corners[0], corners[1]);
+    }
+    for (std::uint32_t v : corners) {
       if (is_done(v)) continue;
       for (std::uint32_t k = d.vertex_triangle_start[v]; k < d.vertex_triangle_start[v + 1]; ++k) {
         const std::uint32_t t = d.vertex_triangles[k];
