@@ -4,7 +4,6 @@
 // well-conditioned metrics, as the pipeline's are (anisotropy capped at γa, 2 by default).
 
 #include <Eigen/Core>
-#include <Eigen/LU>
 
 namespace acsmesh {
 

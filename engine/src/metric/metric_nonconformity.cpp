@@ -1,5 +1,7 @@
 #include "acsmesh/metric_nonconformity.hpp"
 
+#include <Eigen/LU>
+
 #include <algorithm>
 #include <cmath>
 
