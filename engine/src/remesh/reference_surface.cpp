@@ -60,8 +60,9 @@ bool descend(const Data& d, const Eigen::Vector3d& p, std::uint32_t hint, Candid
       if (done[i] == ct[0] || done[i] == ct[1] || done[i] == ct[2]) done[kept++] = done[i];
     }
     n_done = kept;
-    // The corner nearest p first: a walk that may stop early finds a near triangle sooner,
-    // and the triangles a whole step evaluates are the same in any order.
+    // Corners in order of distance to p, nearest first (ties keep their order): a walk that may
+    // stop early finds a near triangle sooner, and the triangles a whole step evaluates are the
+    // same in any order.
     std::array<std::uint32_t, 3> corners = ct;
     std::array<double, 3> d2;
     for (int i = 0; i < 3; ++i) d2[i] = (d.points[corners[i]] - p).squaredNorm();
