@@ -76,15 +76,23 @@ a, b = (json.load(open('$tmp/%s.json' % k))['triangles'] for k in ('fandisk_h_gc
 sys.exit(0 if a > b else 1)"
 
 # The cube from a coarse and a fine polygonal input: similar counts, all 8 corners, 12 edges.
-"$bin" generate cube --cells 21 -o "$tmp/cube_coarse.obj" >/dev/null
-"$bin" generate cube --cells 54 -o "$tmp/cube_fine.obj" >/dev/null
-remesh_and_check cube_coarse "$tmp/cube_coarse.obj" 1 1 ""
-remesh_and_check cube_fine "$tmp/cube_fine.obj" 1 1 ""
+"$bin" generate cube --cells 21 -o "$tmp/cube_coarse_input.obj" >/dev/null
+"$bin" generate cube --cells 54 -o "$tmp/cube_fine_input.obj" >/dev/null
+remesh_and_check cube_coarse "$tmp/cube_coarse_input.obj" 1 1 ""
+remesh_and_check cube_fine "$tmp/cube_fine_input.obj" 1 1 ""
 check "cube: coarse and fine counts within 20 %" "$py" -c "
 import json, sys
 a, b = (json.load(open('$tmp/cube_%s.json' % k))['triangles'] for k in ('coarse', 'fine'))
 sys.exit(0 if abs(a - b) <= 0.2 * max(a, b) else 1)"
 check "cube: 8 corners" test "$("$py" -c "import json; print(json.load(open('$tmp/cube_fine.json'))['features']['corners_kept'])")" = 8
+# At the paper's size (h_max = 0.2·D, docs/examples.md) the counts depend on how the sides'
+# curves are cut: 136 against 108 before feature curves were thinned.
+remesh_and_check cube_coarse_02 "$tmp/cube_coarse_input.obj" 1 1 "" --h-max 0.2
+remesh_and_check cube_fine_02 "$tmp/cube_fine_input.obj" 1 1 "" --h-max 0.2
+check "cube at h_max 0.2: coarse and fine counts within 20 %" "$py" -c "
+import json, sys
+a, b = (json.load(open('$tmp/cube_%s_02.json' % k))['triangles'] for k in ('coarse', 'fine'))
+sys.exit(0 if abs(a - b) <= 0.2 * max(a, b) else 1)"
 
 # Determinism: the same output for 1 and 2 threads.
 "$bin" remesh "$data/fandisk.off" -o "$tmp/t1thread.obj" --quiet --no-quality --threads 1 >/dev/null

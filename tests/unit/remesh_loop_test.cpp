@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "acsmesh/cube_mesh_generator.hpp"
 #include "acsmesh/input_error.hpp"
 #include "acsmesh/mesh_io.hpp"
 #include "acsmesh/quality_report.hpp"
@@ -111,6 +112,24 @@ TEST(RemeshLoop, CubeKeepsEdgesCornersAndPlanarFaces) {
   }
   EXPECT_GE(testing::share_in_range(m, *p.cs), 0.9);
   EXPECT_GE(testing::min_alpha(m, *p.cs, *p.reference), 0.2);
+}
+
+// Paper Figs. 6-7: the same cube from a coarse and from a fine polygonal input gives about the
+// same mesh. Each side has metric length 1/h = 2.9. Without thinning the collapse sweep left
+// 7 of the coarse cube's sides with 4 edges of 0.72 (42 sharp edges, 136 triangles against
+// the fine cube's 108 in the CLI); with it every side has at most 3.
+TEST(RemeshLoop, CubeSidesEndWithTheirRoundedMetricLengthFromCoarseAndFineInputs) {
+  const double h = 0.2 * std::sqrt(3.0);  // the docs' h_max = 0.2·D
+  std::vector<std::size_t> faces;
+  for (std::size_t cells : {21u, 54u}) {
+    auto p = testing::uniform_pipeline(generate_cube_mesh({.cells = cells}), h);
+    const RemeshResult out = testing::run_remesh(p);
+    EXPECT_LE(count_flag(out.edge_flags, kEdgeSharp), 12u * 3) << cells << " cells";
+    EXPECT_EQ(count_flag(out.vertex_flags, kVertexCorner), 8u) << cells << " cells";
+    faces.push_back(out.mesh.n_faces());
+  }
+  const double larger = static_cast<double>(std::max(faces[0], faces[1]));
+  EXPECT_LE(std::abs(static_cast<double>(faces[0]) - static_cast<double>(faces[1])), 0.1 * larger);
 }
 
 TEST(RemeshLoop, FandiskKeepsItsFeaturesAndStaysClosed) {

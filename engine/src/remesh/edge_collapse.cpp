@@ -185,14 +185,15 @@ double collapse_threshold(const RemeshState& s, OpenMesh::EdgeHandle e) {
   return s.is_feature(e) ? s.p.collapse_length_boundary : s.p.collapse_length;
 }
 
-// The halfedge collapse_short_edges collapses for e now, invalid for none: the side with the
-// better α among those that pass every test (side 0 on a tie). The α is needed on both sides
-// to rank them; the link condition and the Hausdorff guard, the costly tests, run on the
-// better side first and on the other only when the better one fails them (every test only
-// rejects, so the choice is the same as testing both).
-OpenMesh::HalfedgeHandle choose_collapse(const RemeshState& s, OpenMesh::EdgeHandle e) {
+}  // namespace
+
+// The α is needed on both sides to rank them; the link condition and the Hausdorff guard, the
+// costly tests, run on the better side first and on the other only when the better one fails
+// them (every test only rejects, so the choice is the same as testing both).
+OpenMesh::HalfedgeHandle choose_collapse(const RemeshState& s, OpenMesh::EdgeHandle e,
+                                         double below_length) {
   const TriMesh& m = s.mesh;
-  if (m.status(e).deleted() || s.edge_length(e) >= collapse_threshold(s, e)) {
+  if (m.status(e).deleted() || s.edge_length(e) >= below_length) {
     return OpenMesh::HalfedgeHandle();
   }
   // The current worst α only matters for a collapse below the quality floor: computed then.
@@ -217,6 +218,8 @@ OpenMesh::HalfedgeHandle choose_collapse(const RemeshState& s, OpenMesh::EdgeHan
   }
   return OpenMesh::HalfedgeHandle();
 }
+
+namespace {
 
 // Queue entries chosen for together, in parallel, against the mesh as the batch starts.
 // Batches are small against a large mesh, so most choices still hold when their turn comes;
@@ -279,7 +282,7 @@ std::size_t collapse_short_edges(RemeshState& s) {
                             // (bunny_loop2's first pass: 60 % of the entries judged ahead).
                             const OpenMesh::EdgeHandle e(queue[i].edge);
                             if (m.status(e).deleted()) continue;
-                            choices[i - begin] = choose_collapse(s, e);
+                            choices[i - begin] = choose_collapse(s, e, collapse_threshold(s, e));
                           }
                         });
     }
@@ -288,7 +291,7 @@ std::size_t collapse_short_edges(RemeshState& s) {
       if (m.status(e).deleted()) continue;
       const OpenMesh::HalfedgeHandle chosen = ahead && s.stamps.edge_unchanged_since(e, judged)
                                                   ? choices[i - begin]
-                                                  : choose_collapse(s, e);
+                                                  : choose_collapse(s, e, collapse_threshold(s, e));
       if (!chosen.is_valid()) continue;
       collapse_edge(s, chosen);
       ++collapses;

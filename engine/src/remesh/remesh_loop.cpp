@@ -240,7 +240,8 @@ RemeshResult remesh(TriangulatedMesh&& start, const ReferenceGeometry& reference
     stats.seconds_split += seconds_since(t0);
     within_pass(0.2);
     t0 = Clock::now();
-    const std::size_t collapses = remesh_ops::collapse_short_edges(s);
+    const std::size_t collapses =
+        remesh_ops::collapse_short_edges(s) + remesh_ops::thin_feature_curves(s);
     stats.seconds_collapse += seconds_since(t0);
     within_pass(0.4);
     t0 = Clock::now();

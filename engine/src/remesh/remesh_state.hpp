@@ -206,7 +206,15 @@ double collapse_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h,
 double collapse_shape_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h,
                               double length_scale = 1.0);
 bool collapse_stays_near_input(const RemeshState& s, OpenMesh::HalfedgeHandle h);
+// The halfedge to collapse e by when e is shorter than below_length, invalid for none: the side
+// with the better α among those that pass every test (side 0 on a tie).
+OpenMesh::HalfedgeHandle choose_collapse(const RemeshState& s, OpenMesh::EdgeHandle e,
+                                         double below_length);
 // Collapses h, keeping the feature data of the edges that merge.
 void collapse_edge(RemeshState& s, OpenMesh::HalfedgeHandle h);
+// After each collapse sweep: a feature curve left with more edges than its metric length
+// rounds to (at least one, three when closed) loses its shortest edges under unit length, each
+// collapse guarded as in the sweep (feature_curve_thinning.cpp).
+std::size_t thin_feature_curves(RemeshState& s);
 
 }  // namespace acsmesh::remesh_ops
