@@ -50,6 +50,24 @@ TEST(QuadricFit, CylinderAxisIsTheFlatDirection) {
   EXPECT_GT(std::abs(c.d2.z()), std::cos(5.0 * M_PI / 180.0));
 }
 
+// Projections onto patches take the normal alone; it must be the one curvatures_at gives, to
+// the bit, at points on and off the quadric.
+TEST(QuadricFit, NormalAtIsTheCurvaturesNormal) {
+  auto sphere = make_sphere(3.0);
+  std::mt19937_64 rng(13);
+  auto pts = patch(*sphere, 0.4, 1.1, 0.2, 40, rng);
+  const Eigen::Vector3d centre = sphere->point(0.4, 1.1);
+  const auto fit = QuadricFit::fit(pts, centre, centre.normalized(), INFINITY);
+  ASSERT_TRUE(fit.ok());
+  std::uniform_real_distribution<double> offset(-0.5, 0.5);
+  for (int i = 0; i < 100; ++i) {
+    const Eigen::Vector3d p = centre + Eigen::Vector3d(offset(rng), offset(rng), offset(rng));
+    const Eigen::Vector3d n = fit.normal_at(p);
+    EXPECT_EQ(n, fit.curvatures_at(p).normal) << p.transpose();
+    EXPECT_NEAR(n.norm(), 1.0, 1e-15);
+  }
+}
+
 TEST(QuadricFit, RejectsAndSaysWhy) {
   std::vector<Eigen::Vector3d> few(5, Eigen::Vector3d::Zero());
   EXPECT_EQ(QuadricFit::fit(few, {0, 0, 0}, {0, 0, 1}, 1).rejection(), FitRejection::kTooFewPoints);

@@ -37,6 +37,9 @@ class QuadricFit {
 
   // Principal curvatures of the quadric at the point above (or below) p on its plane.
   PrincipalCurvatures curvatures_at(const Eigen::Vector3d& p) const;
+  // The unit normal there alone: curvatures_at(p).normal bit for bit, without the eigen solve
+  // (projections onto patches ask for nothing else).
+  Eigen::Vector3d normal_at(const Eigen::Vector3d& p) const;
   // Point of the quadric over the plane projection of p (projection along the fit normal).
   Eigen::Vector3d project(const Eigen::Vector3d& p) const;
   // Distance of p to the quadric measured along the fit normal.

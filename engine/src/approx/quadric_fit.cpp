@@ -114,6 +114,14 @@ Eigen::Vector3d QuadricFit::project(const Eigen::Vector3d& p) const {
   return origin_ + scale_ * (l.x() * e1() + l.y() * e2_ + z * n_);
 }
 
+Eigen::Vector3d QuadricFit::normal_at(const Eigen::Vector3d& p) const {
+  Eigen::Vector3d l = local(p);
+  const double x = l.x(), y = l.y();
+  const double fx = c_[1] + c_[3] * y + 2 * c_[4] * x;
+  const double fy = c_[2] + c_[3] * x + 2 * c_[5] * y;
+  return (n_ - fx * e1() - fy * e2_).normalized();
+}
+
 PrincipalCurvatures QuadricFit::curvatures_at(const Eigen::Vector3d& p) const {
   Eigen::Vector3d l = local(p);
   const double x = l.x(), y = l.y();

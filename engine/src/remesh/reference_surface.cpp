@@ -141,7 +141,7 @@ SurfaceProjection ReferenceGeometry::project_to_surface(const Eigen::Vector3d& p
   if (!patch.fit.ok()) return c;
   const Eigen::Vector3d q = patch.fit.project(c.point);
   if (!q.allFinite() || (q - c.point).norm() > patch.tolerance) return c;
-  const Eigen::Vector3d n = patch.fit.curvatures_at(q).normal;
+  const Eigen::Vector3d n = patch.fit.normal_at(q);
   // The quadric is valid here only while it follows the input's orientation.
   if (!n.allFinite() || n.dot(c.normal) < 0.5) return c;
   c.point = q;
