@@ -98,9 +98,11 @@ class ReferenceGeometry {
                                      std::uint32_t hint_triangle = kNoTriangle) const;
   // Whether closest_on_input(p, hint) lies within `tolerance` of p; stops searching at the first
   // input triangle found within it, which it stores in *found when given (a hint for points
-  // nearby). Thread safe.
+  // nearby), and its distance from p in *distance (an upper bound of p's distance from the
+  // input). Thread safe.
   bool near_input(const Eigen::Vector3d& p, double tolerance,
-                  std::uint32_t hint_triangle = kNoTriangle, std::uint32_t* found = nullptr) const;
+                  std::uint32_t hint_triangle = kNoTriangle, std::uint32_t* found = nullptr,
+                  double* distance = nullptr) const;
   // Projection of p onto feature curve `curve` on its fitted curve; falls back to the polyline.
   // hint_segment (a previous CurveProjection::segment) makes it a local walk along the chain.
   CurveProjection project_to_curve(std::uint32_t curve, const Eigen::Vector3d& p,

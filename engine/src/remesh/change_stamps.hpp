@@ -64,6 +64,11 @@ class ChangeStamps {
     return then.restarts == restarts_ && !edge_changed_after(e, then.clock);
   }
 
+  // True when v did not change after `then` (false across a restart).
+  bool vertex_unchanged_since(OpenMesh::VertexHandle v, Moment then) const {
+    return then.restarts == restarts_ && stamp(v) <= then.clock;
+  }
+
   // A failed test of v that reads only v and its neighbours.
   void vertex_failed(OpenMesh::VertexHandle v) { mesh_.property(vertex_failed_, v) = clock_; }
   void vertex_retry(OpenMesh::VertexHandle v) { mesh_.property(vertex_failed_, v) = kNever; }

@@ -116,7 +116,7 @@ SurfaceProjection ReferenceGeometry::closest_on_input(const Eigen::Vector3d& p,
 }
 
 bool ReferenceGeometry::near_input(const Eigen::Vector3d& p, double tolerance, std::uint32_t hint,
-                                   std::uint32_t* found) const {
+                                   std::uint32_t* found, double* distance) const {
   const Data& d = *d_;
   // The local minimum closest_on_input settles on is no farther than any triangle the walk
   // has seen, so one seen within the tolerance answers the question.
@@ -124,11 +124,16 @@ bool ReferenceGeometry::near_input(const Eigen::Vector3d& p, double tolerance, s
   Candidate best;
   if (hint < d.triangles.size() && descend(d, p, hint, best, within)) {
     if (found) *found = best.t;
+    if (distance) *distance = std::sqrt(best.d2);
     return within(best);
   }
-  if (!d.bvh || d.bvh->empty()) return within(best);
+  if (!d.bvh || d.bvh->empty()) {
+    if (distance) *distance = std::sqrt(best.d2);
+    return within(best);
+  }
   const SurfacePoint sp = d.bvh->closest_point(p);
   if (found) *found = sp.triangle;
+  if (distance) *distance = std::sqrt(sp.squared_distance);
   return std::sqrt(sp.squared_distance) <= tolerance;
 }
 

@@ -13,6 +13,7 @@
 #include "acsmesh/polygon_triangulation.hpp"
 #include "acsmesh/prepared_mesh.hpp"
 #include "acsmesh/remesher.hpp"
+#include "remesh/chord_bound_cache.hpp"
 #include "remesh/loop_convergence.hpp"
 #include "remesh/remesh_state.hpp"
 
@@ -249,10 +250,14 @@ RemeshResult remesh(TriangulatedMesh&& start, const ReferenceGeometry& reference
     stats.seconds_flip += seconds_since(t0);
     within_pass(0.5);
     t0 = Clock::now();
+    // Guard point bounds carry over between the steps (vertices only move in between).
+    remesh_ops::ChordBoundCache chord_bounds;
+    if (params.hausdorff_tolerance > 0) chord_bounds.begin(s.mesh);
     for (int k = 0; k < params.smoothing_steps; ++k) {
-      stats.smoothing_moves += remesh_ops::smooth_vertices(s);
+      stats.smoothing_moves += remesh_ops::smooth_vertices(s, &chord_bounds);
       within_pass(0.5 + 0.4 * (k + 1) / params.smoothing_steps);
     }
+    chord_bounds.end();
     stats.seconds_smooth += seconds_since(t0);
     t0 = Clock::now();
     stats.flips += remesh_ops::flip_edges(s);

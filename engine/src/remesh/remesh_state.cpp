@@ -165,13 +165,35 @@ bool RemeshState::near_input(const Eigen::Vector3d& q, std::uint32_t hint) const
 
 bool RemeshState::chord_near_input(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                    std::uint32_t hint) const {
+  std::array<double, 3> bounds;
+  return chord_near_input(a, b, hint, nullptr, 0.0, bounds);
+}
+
+bool RemeshState::chord_near_input(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                   std::uint32_t hint, const std::array<double, 3>* known,
+                                   double a_moved, std::array<double, 3>& bounds) const {
+  bounds.fill(0.0);
   if (!(p.hausdorff_tolerance > 0)) return true;
-  // The quarter points start their walks where the midpoint's ended, a triangle or two away.
   const Eigen::Vector3d ab = b - a;
   const double tol = p.hausdorff_tolerance;
+  // The quarter points start their walks where the midpoint's ended, a triangle or two away.
   std::uint32_t at_mid = hint;
-  return ref.near_input(a + 0.5 * ab, tol, hint, &at_mid) &&
-         ref.near_input(a + 0.25 * ab, tol, at_mid) && ref.near_input(a + 0.75 * ab, tol, at_mid);
+  for (int i : {1, 0, 2}) {
+    const double t = kChordGuardFractions[i];
+    if (known) {
+      const double grown = (*known)[i] + (1 - t) * a_moved;
+      if (grown <= tol) {
+        bounds[i] = grown;
+        continue;
+      }
+    }
+    const bool mid = i == 1;
+    if (!ref.near_input(a + t * ab, tol, mid ? hint : at_mid, mid ? &at_mid : nullptr,
+                        &bounds[i])) {
+      return false;
+    }
+  }
+  return true;
 }
 
 VertexData RemeshState::make_vertex_data(const Eigen::Vector3d& q, const Eigen::Vector3d& normal,

@@ -29,6 +29,10 @@ inline double distance_to_segment(const Eigen::Vector3d& q, const Eigen::Vector3
   return (a + t * ab - q).norm();
 }
 
+// Where the Hausdorff guard checks a chord, as fractions of it from one end; the midpoint is
+// walked first.
+inline constexpr std::array<double, 3> kChordGuardFractions = {0.25, 0.5, 0.75};
+
 struct VertexData {
   Eigen::Matrix3d tinv = Eigen::Matrix3d::Identity();  // T⁻¹ of the metric at the vertex
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();   // reference normal (unit)
@@ -121,6 +125,13 @@ class RemeshState {
   // feature) is farthest from it near the crease, not at its midpoint.
   bool chord_near_input(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                         std::uint32_t hint) const;
+  // The same, and `bounds` receives upper bounds of those points' distances from the input (by
+  // kChordGuardFractions from a). With `known` bounds for the chord before a moved by `a_moved`,
+  // a point whose known bound grown by its own move, (1 − t)·a_moved, is within the tolerance
+  // is not walked: the distance from a set is 1-Lipschitz (smoothing, chord_bound_cache.hpp).
+  bool chord_near_input(const Eigen::Vector3d& a, const Eigen::Vector3d& b, std::uint32_t hint,
+                        const std::array<double, 3>* known, double a_moved,
+                        std::array<double, 3>& bounds) const;
   // Vertex data for a point placed on the reference (metric looked up at the point).
   VertexData make_vertex_data(const Eigen::Vector3d& p, const Eigen::Vector3d& normal,
                               std::uint32_t triangle, std::uint32_t curve,
@@ -158,7 +169,10 @@ void initialise_from_start(RemeshState& s, const TriangulatedMesh& start);
 std::size_t split_long_edges(RemeshState& s);
 std::size_t collapse_short_edges(RemeshState& s);
 std::size_t flip_edges(RemeshState& s);
-std::size_t smooth_vertices(RemeshState& s);
+class ChordBoundCache;
+// One smoothing step. With a cache (chord_bound_cache.hpp, begun before a pass's first step),
+// the Hausdorff guard's walks are skipped for points that provably stay within the tolerance.
+std::size_t smooth_vertices(RemeshState& s, ChordBoundCache* chord_bounds = nullptr);
 // After the loop: triangles below the α aim are flipped, collapsed or have a vertex moved,
 // worst first, when the worst α around them rises (low_quality_cleanup.cpp).
 std::size_t clean_low_quality(RemeshState& s);

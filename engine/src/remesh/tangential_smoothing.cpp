@@ -20,6 +20,7 @@
 #include <tbb/combinable.h>
 #include <tbb/parallel_for.h>
 
+#include "remesh/chord_bound_cache.hpp"
 #include "remesh/remesh_state.hpp"
 
 namespace acsmesh::remesh_ops {
@@ -49,10 +50,18 @@ struct FaceAlphaCache {
   }
 };
 
-// `pending` is the task's scratch for the α of v's faces after the move, in vf order.
+// A task's scratch: the α of v's faces after the move (vf order) and the guard point bounds
+// of v's edges from v's end (voh order).
+struct MoveScratch {
+  std::vector<double> pending;
+  std::vector<ChordBoundCache::Bounds> bounds;
+};
+
 bool try_move(RemeshState& s, OpenMesh::VertexHandle v, const Eigen::Vector3d& q,
-              const VertexData& dq, FaceAlphaCache& cache, std::vector<double>& pending) {
+              const VertexData& dq, FaceAlphaCache& cache, ChordBoundCache* chord_bounds,
+              MoveScratch& scratch) {
   TriMesh& m = s.mesh;
+  std::vector<double>& pending = scratch.pending;
   if (!s.near_input(q, dq.triangle)) return false;
   double old_worst = 2.0, new_worst = 2.0;
   pending.clear();
@@ -71,9 +80,19 @@ bool try_move(RemeshState& s, OpenMesh::VertexHandle v, const Eigen::Vector3d& q
       if (ed.flags != 0 && !s.feature_chord_ok(ed.curve, q, dq, s.pos(w), s.vd(w))) return false;
     }
   }
-  if (s.p.hausdorff_tolerance > 0) {
-    for (auto w : m.vv_range(v)) {
-      if (!s.chord_near_input(q, s.pos(w), dq.triangle)) return false;
+  const bool guarded = s.p.hausdorff_tolerance > 0;
+  const bool cached = guarded && chord_bounds && chord_bounds->active();
+  if (guarded) {
+    const double moved = (q - s.pos(v)).norm();
+    scratch.bounds.clear();
+    for (auto h : m.voh_range(v)) {
+      ChordBoundCache::Bounds old;
+      const bool known = cached && chord_bounds->lookup(m, s.stamps, m.edge_handle(h), v, old);
+      scratch.bounds.emplace_back();
+      if (!s.chord_near_input(q, s.pos(m.to_vertex_handle(h)), dq.triangle, known ? &old : nullptr,
+                              moved, scratch.bounds.back())) {
+        return false;
+      }
     }
   }
   m.set_point(v, TriMesh::Point(q.x(), q.y(), q.z()));
@@ -81,6 +100,14 @@ bool try_move(RemeshState& s, OpenMesh::VertexHandle v, const Eigen::Vector3d& q
   s.stamps.changed(v);
   std::size_t i = 0;
   for (auto f : m.vf_range(v)) cache.alpha[f.idx()] = pending[i++];
+  if (cached) {
+    // Within a colour no other task touches v's edges: the writes do not race.
+    const ChangeStamps::Moment now = s.stamps.now();
+    i = 0;
+    for (auto h : m.voh_range(v)) {
+      chord_bounds->store(m, m.edge_handle(h), v, scratch.bounds[i++], now);
+    }
+  }
   return true;
 }
 
@@ -110,7 +137,7 @@ std::vector<std::vector<OpenMesh::VertexHandle>> colour_groups(const RemeshState
 
 // One vertex's smoothing step; true when it moved.
 bool smooth_vertex(RemeshState& s, OpenMesh::VertexHandle v, FaceAlphaCache& cache,
-                   std::vector<double>& pending) {
+                   ChordBoundCache* chord_bounds, MoveScratch& scratch) {
   TriMesh& m = s.mesh;
   const VertexData& d = s.vd(v);
   const Eigen::Vector3d p = s.pos(v);
@@ -136,12 +163,13 @@ bool smooth_vertex(RemeshState& s, OpenMesh::VertexHandle v, FaceAlphaCache& cac
   if ((d.tinv * (target - p)).norm() < kSettled) return false;
   Eigen::Vector3d q;
   VertexData dq;
-  return place_moved_vertex(s, v, target, q, dq) && try_move(s, v, q, dq, cache, pending);
+  return place_moved_vertex(s, v, target, q, dq) &&
+         try_move(s, v, q, dq, cache, chord_bounds, scratch);
 }
 
 }  // namespace
 
-std::size_t smooth_vertices(RemeshState& s) {
+std::size_t smooth_vertices(RemeshState& s, ChordBoundCache* chord_bounds) {
   FaceAlphaCache cache;
   cache.alpha.assign(s.mesh.n_faces(), std::numeric_limits<double>::quiet_NaN());
   tbb::combinable<std::size_t> moves([] { return std::size_t{0}; });
@@ -150,13 +178,13 @@ std::size_t smooth_vertices(RemeshState& s) {
     s.stamps.tick();
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, group.size(), kGrain),
                       [&](const tbb::blocked_range<std::size_t>& r) {
-                        std::vector<double> pending;
+                        MoveScratch scratch;
                         std::size_t& count = moves.local();
                         for (std::size_t i = r.begin(); i != r.end(); ++i) {
                           const OpenMesh::VertexHandle v = group[i];
                           // Nothing v's step reads changed since it last stayed put.
                           if (s.stamps.vertex_settled(v)) continue;
-                          if (smooth_vertex(s, v, cache, pending)) {
+                          if (smooth_vertex(s, v, cache, chord_bounds, scratch)) {
                             ++count;
                           } else {
                             s.stamps.vertex_failed(v);
