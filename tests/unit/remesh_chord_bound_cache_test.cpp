@@ -4,9 +4,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
-
-#include "acsmesh/triangle_bvh.hpp"
 #include "remesh/chord_bound_cache.hpp"
 #include "remesh_plate_run.hpp"
 
@@ -88,22 +85,6 @@ TEST(ChordBoundCache, IsNotBegunOnAMeshOfMostlyDeletedEdges) {
   EXPECT_FALSE(cache.active());
 }
 
-// The largest distance from the input of the live edges' guard points.
-double guard_point_distance(const remesh_ops::RemeshState& s) {
-  const TriangleBvh& input = s.ref.input_triangles();
-  double worst = 0.0;
-  for (auto e : s.mesh.edges()) {
-    if (s.mesh.status(e).deleted()) continue;
-    const auto h = s.mesh.halfedge_handle(e, 0);
-    const Eigen::Vector3d a = s.pos(s.mesh.from_vertex_handle(h));
-    const Eigen::Vector3d b = s.pos(s.mesh.to_vertex_handle(h));
-    for (double t : remesh_ops::kChordGuardFractions) {
-      worst = std::max(worst, std::sqrt(input.closest_point(a + t * (b - a)).squared_distance));
-    }
-  }
-  return worst;
-}
-
 // On the wavy plate, coarsened by a collapse sweep, three smoothing steps with the cache move
 // about as many vertices as without it (709 both), and leave every guard point within the
 // tolerance, which binds here: skipping by a bound that does not grow with the move ends 2×
@@ -119,7 +100,8 @@ TEST(ChordBoundCache, SmoothingWithItKeepsEveryGuardPointWithinTheTolerance) {
       if (cached) cache.begin(s.mesh);
       EXPECT_EQ(cache.active(), cached == 1);
       for (int k = 0; k < 3; ++k) moves[cached] += remesh_ops::smooth_vertices(s, &cache);
-      EXPECT_LE(guard_point_distance(s), tolerance * (1 + 1e-9)) << (cached ? "cached" : "walked");
+      EXPECT_LE(testing::max_guard_point_distance(s.mesh, s.ref), tolerance * (1 + 1e-9))
+          << (cached ? "cached" : "walked");
       return std::size_t{0};
     });
   }

@@ -50,22 +50,6 @@ double dense_distance_to_input(const TriMesh& out, const ReferenceGeometry& ref)
   return worst;
 }
 
-// The largest distance from the input of the output edges' midpoints and quarter points.
-double chord_check_point_distance(const TriMesh& out, const ReferenceGeometry& ref) {
-  const TriangleBvh& input = ref.input_triangles();
-  double worst = 0.0;
-  for (auto e : out.edges()) {
-    const auto h = out.halfedge_handle(e, 0);
-    const Eigen::Vector3d a = to_eigen(out.point(out.from_vertex_handle(h)));
-    const Eigen::Vector3d b = to_eigen(out.point(out.to_vertex_handle(h)));
-    for (double t : {0.25, 0.5, 0.75}) {
-      const Eigen::Vector3d q = a + t * (b - a);
-      worst = std::max(worst, std::sqrt(input.closest_point(q).squared_distance));
-    }
-  }
-  return worst;
-}
-
 // The guard checks each new chord at its midpoint and quarter points, so every output edge
 // holds them within the tolerance; with the midpoint alone, edges here end with a quarter point
 // beyond it. For a chord whose distance profile is a single tent from end to end (one crease
@@ -81,7 +65,7 @@ TEST(RemeshHausdorffGuard, AChordAcrossAGentleCreaseStaysNearTheInputAlongItsLen
   const RemeshResult r = testing::run_remesh(p, params);
   // The plate was coarsened across the crease, not left as it came.
   EXPECT_LT(r.mesh.n_faces(), 1600u);
-  EXPECT_LE(chord_check_point_distance(r.mesh, *p.reference), tolerance * (1 + 1e-9));
+  EXPECT_LE(testing::max_guard_point_distance(r.mesh, *p.reference), tolerance * (1 + 1e-9));
   EXPECT_LE(dense_distance_to_input(r.mesh, *p.reference), 1.5 * tolerance);
   EXPECT_EQ(testing::boundary_loops(r.mesh), 1);
   EXPECT_GT(testing::min_alpha(r.mesh, *p.cs, *p.reference), 0.0);

@@ -19,6 +19,7 @@
 #include "acsmesh/reference_geometry.hpp"
 #include "acsmesh/remesher.hpp"
 #include "acsmesh/source_generation.hpp"
+#include "acsmesh/triangle_bvh.hpp"
 #include "acsmesh/uniform_grid_control_space.hpp"
 
 namespace acsmesh::testing {
@@ -187,6 +188,23 @@ inline double max_distance_to_input(const TriMesh& m, const ReferenceGeometry& r
     const Eigen::Vector3d b = to_eigen(m.point(m.to_vertex_handle(h)));
     for (const Eigen::Vector3d& q : {a, Eigen::Vector3d(0.5 * (a + b))}) {
       worst = std::max(worst, (ref.closest_on_input(q).point - q).norm());
+    }
+  }
+  return worst;
+}
+
+// Largest distance from the input triangles of the live edges' midpoints and quarter points,
+// where the Hausdorff guard checks every chord it accepts.
+inline double max_guard_point_distance(const TriMesh& m, const ReferenceGeometry& ref) {
+  const TriangleBvh& input = ref.input_triangles();
+  double worst = 0.0;
+  for (auto e : m.edges()) {
+    if (m.has_edge_status() && m.status(e).deleted()) continue;
+    const auto h = m.halfedge_handle(e, 0);
+    const Eigen::Vector3d a = to_eigen(m.point(m.from_vertex_handle(h)));
+    const Eigen::Vector3d b = to_eigen(m.point(m.to_vertex_handle(h)));
+    for (double t : {0.25, 0.5, 0.75}) {
+      worst = std::max(worst, std::sqrt(input.closest_point(a + t * (b - a)).squared_distance));
     }
   }
   return worst;
