@@ -49,6 +49,14 @@ class QuadricFit {
  private:
   Eigen::Vector3d local(const Eigen::Vector3d& p) const;  // scaled (x, y, z) in the frame
   double height(double x, double y) const;
+  // First derivatives of the height at frame point (x, y); scale free.
+  Eigen::Vector2d slopes(double x, double y) const {
+    return {c_[1] + c_[3] * y + 2 * c_[4] * x, c_[2] + c_[3] * x + 2 * c_[5] * y};
+  }
+  // Unit normal of the graph where its slopes are g.
+  Eigen::Vector3d graph_normal(const Eigen::Vector2d& g) const {
+    return (n_ - g.x() * e1() - g.y() * e2_).normalized();
+  }
   // First frame axis, not stored: the fit sets it to exactly e2 × n, and the reference keeps
   // one fit per input polygon (24 bytes each saved).
   Eigen::Vector3d e1() const { return e2_.cross(n_); }

@@ -115,11 +115,8 @@ Eigen::Vector3d QuadricFit::project(const Eigen::Vector3d& p) const {
 }
 
 Eigen::Vector3d QuadricFit::normal_at(const Eigen::Vector3d& p) const {
-  Eigen::Vector3d l = local(p);
-  const double x = l.x(), y = l.y();
-  const double fx = c_[1] + c_[3] * y + 2 * c_[4] * x;
-  const double fy = c_[2] + c_[3] * x + 2 * c_[5] * y;
-  return (n_ - fx * e1() - fy * e2_).normalized();
+  const Eigen::Vector3d l = local(p);
+  return graph_normal(slopes(l.x(), l.y()));
 }
 
 PrincipalCurvatures QuadricFit::curvatures_at(const Eigen::Vector3d& p) const {
@@ -127,8 +124,8 @@ PrincipalCurvatures QuadricFit::curvatures_at(const Eigen::Vector3d& p) const {
   const double x = l.x(), y = l.y();
   // Derivatives of the height in model units: first derivatives are scale free, second
   // derivatives carry 1/scale.
-  const double fx = c_[1] + c_[3] * y + 2 * c_[4] * x;
-  const double fy = c_[2] + c_[3] * x + 2 * c_[5] * y;
+  const Eigen::Vector2d g = slopes(x, y);
+  const double fx = g.x(), fy = g.y();
   const double fxx = 2 * c_[4] / scale_, fxy = c_[3] / scale_, fyy = 2 * c_[5] / scale_;
   const double w = std::sqrt(1 + fx * fx + fy * fy);
   Eigen::Matrix2d first, second;
@@ -144,7 +141,7 @@ PrincipalCurvatures QuadricFit::curvatures_at(const Eigen::Vector3d& p) const {
   PrincipalCurvatures pc;
   pc.k1 = k(major);
   pc.k2 = k(1 - major);
-  pc.normal = (n_ - fx * e1 - fy * e2_).normalized();
+  pc.normal = graph_normal(g);
   pc.d1 = (v(0, major) * rx + v(1, major) * ry).normalized();
   pc.d2 = pc.normal.cross(pc.d1).normalized();
   return pc;
