@@ -106,8 +106,9 @@ bool feature_vertex_normal(const remesh_ops::RemeshState& s, OpenMesh::VertexHan
                            std::vector<OpenMesh::FaceHandle>& queue, Eigen::Vector3d& normal) {
   const TriMesh& m = s.mesh;
   if (m.is_boundary(v)) return false;
-  const double radius = 1.0 / s.vd(v).tinv.norm();  // Frobenius norm: at most the shortest unit
-  std::vector<OpenMesh::HalfedgeHandle> cuts;       // one per sector: face(h) is its first face
+  const double radius =
+      1.0 / s.vd(v).tinv.full().norm();        // Frobenius norm: at most the shortest unit
+  std::vector<OpenMesh::HalfedgeHandle> cuts;  // one per sector: face(h) is its first face
   for (auto h : m.voh_range(v)) {
     if (s.ed(m.edge_handle(h)).flags != 0) cuts.push_back(h);
   }
@@ -226,6 +227,9 @@ RemeshResult remesh(TriangulatedMesh&& start, const ReferenceGeometry& reference
   }
   remesh_ops::RemeshState s(start.mesh, reference, cs, params);
   remesh_ops::initialise_from_start(s, start);
+  // The state holds the flags from here on (2.2 MB on bunny_loop2, through the memory peak).
+  std::vector<std::uint8_t>().swap(start.edge_flags);
+  std::vector<std::uint8_t>().swap(start.vertex_flags);
   RemeshStats stats;
   auto report = [&](double fraction) {
     if (progress && !progress(fraction)) throw RemeshCancelled();

@@ -233,6 +233,8 @@ RemeshOutcome remesh_stages(const PreparedMesh& prepared,
       release_free_heap_pages();
     });
     out.quality.stage_seconds.emplace_back(to_string(PipelineStage::kReference), seconds_since(t0));
+    // Only the reference reads the triangles' polygons: 4.4 MB on bunny_loop2, through the peak.
+    std::vector<std::uint32_t>().swap(start.face_polygon);
     RemeshParameters rp = p.remesh;
     if (p.hausdorff > 0.0) rp.hausdorff_tolerance = kToleranceShare * p.hausdorff * diagonal;
 

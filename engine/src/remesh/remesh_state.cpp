@@ -37,7 +37,7 @@ RemeshState::RemeshState(TriMesh& m, const ReferenceGeometry& reference,
   give_new_property_room(mesh, edata);
 }
 
-Eigen::Matrix3d RemeshState::tinv_at(const Eigen::Vector3d& q) const {
+SymmetricMatrix3d RemeshState::tinv_at(const Eigen::Vector3d& q) const {
   // The closed-form 3×3 inverse of the SPD T is several times cheaper than
   // Metric::inverse_length_form's eigendecomposition and agrees with it to rounding for the
   // anisotropies a metric has; the eigendecomposition stays as the fallback.
@@ -46,9 +46,10 @@ Eigen::Matrix3d RemeshState::tinv_at(const Eigen::Vector3d& q) const {
   const double det = t.determinant();
   if (det > 0 && std::isfinite(det)) {
     const Eigen::Matrix3d inv = t.inverse();
-    if (inv.allFinite()) return 0.5 * (inv + inv.transpose());
+    if (inv.allFinite()) return SymmetricMatrix3d(0.5 * (inv + inv.transpose()));
   }
-  return metric.inverse_length_form();
+  const Eigen::Matrix3d inv = metric.inverse_length_form();
+  return SymmetricMatrix3d(0.5 * (inv + inv.transpose()));
 }
 
 double RemeshState::edge_length(OpenMesh::EdgeHandle e) const {
@@ -58,7 +59,7 @@ double RemeshState::edge_length(OpenMesh::EdgeHandle e) const {
 }
 
 double RemeshState::alpha(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                          const Eigen::Vector3d& c, const Eigen::Matrix3d& tmean,
+                          const Eigen::Vector3d& c, const SymmetricMatrix3d& tmean,
                           const Eigen::Vector3d& ref_normal) {
   const Eigen::Vector3d ma = tmean * a, mb = tmean * b, mc = tmean * c;
   const Eigen::Vector3d cross = (mb - ma).cross(mc - ma);
@@ -120,7 +121,7 @@ bool RemeshState::triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b
       return false;
     }
   }
-  quality = alpha(a, b, c, (da.tinv + db.tinv + dc.tinv) / 3.0, rn);
+  quality = alpha(a, b, c, SymmetricMatrix3d::mean(da.tinv, db.tinv, dc.tinv), rn);
   return quality > 0;
 }
 
@@ -128,7 +129,8 @@ double RemeshState::face_alpha(OpenMesh::FaceHandle f) const {
   auto it = mesh.cfv_iter(f);
   const auto a = *it, b = *++it, c = *++it;
   Eigen::Vector3d rn = vd(a).normal + vd(b).normal + vd(c).normal;
-  return alpha(pos(a), pos(b), pos(c), (vd(a).tinv + vd(b).tinv + vd(c).tinv) / 3.0, rn);
+  return alpha(pos(a), pos(b), pos(c), SymmetricMatrix3d::mean(vd(a).tinv, vd(b).tinv, vd(c).tinv),
+               rn);
 }
 
 bool RemeshState::feature_chord_ok(std::uint32_t curve, const Eigen::Vector3d& a,

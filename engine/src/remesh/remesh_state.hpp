@@ -17,6 +17,7 @@
 #include "acsmesh/remesher.hpp"
 #include "acsmesh/triangle_bvh.hpp"
 #include "remesh/change_stamps.hpp"
+#include "remesh/symmetric_matrix.hpp"
 
 namespace acsmesh::remesh_ops {
 
@@ -34,12 +35,12 @@ inline double distance_to_segment(const Eigen::Vector3d& q, const Eigen::Vector3
 inline constexpr std::array<double, 3> kChordGuardFractions = {0.25, 0.5, 0.75};
 
 struct VertexData {
-  Eigen::Matrix3d tinv = Eigen::Matrix3d::Identity();  // T⁻¹ of the metric at the vertex
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();   // reference normal (unit)
-  std::uint32_t triangle = kNoTriangle;                // input triangle under the vertex
-  std::uint32_t curve = kNoCurve;                      // feature curve (non-corner feature)
-  std::uint32_t segment = kNoSegment;                  // segment hint on that curve
-  bool corner = false;                                 // never moves, never removed
+  SymmetricMatrix3d tinv;                             // T⁻¹ of the metric at the vertex
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // reference normal (unit)
+  std::uint32_t triangle = kNoTriangle;               // input triangle under the vertex
+  std::uint32_t curve = kNoCurve;                     // feature curve (non-corner feature)
+  std::uint32_t segment = kNoSegment;                 // segment hint on that curve
+  bool corner = false;                                // never moves, never removed
 };
 
 struct EdgeData {
@@ -96,18 +97,18 @@ class RemeshState {
   }
 
   // Metric length of segment a-b given the ends' T⁻¹ (mean of the two end lengths).
-  static double metric_length(const Eigen::Matrix3d& ta, const Eigen::Matrix3d& tb,
+  static double metric_length(const SymmetricMatrix3d& ta, const SymmetricMatrix3d& tb,
                               const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     const Eigen::Vector3d e = b - a;
     return 0.5 * ((ta * e).norm() + (tb * e).norm());
   }
-  // T⁻¹ of the metric at q.
-  Eigen::Matrix3d tinv_at(const Eigen::Vector3d& q) const;
+  // T⁻¹ of the metric at q, exactly symmetric.
+  SymmetricMatrix3d tinv_at(const Eigen::Vector3d& q) const;
   double edge_length(OpenMesh::EdgeHandle e) const;
   // Metric quality α = 4√3·A/Σℓ² with the mean T⁻¹ of the corners; signed by the reference
   // normal (negative when the triangle faces against it).
   static double alpha(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-                      const Eigen::Matrix3d& tmean, const Eigen::Vector3d& ref_normal);
+                      const SymmetricMatrix3d& tmean, const Eigen::Vector3d& ref_normal);
   // Whether triangle (a,b,c) with these corner data is non-degenerate and within the normal
   // angle of its reference normal; returns its α in `quality` (−1 when rejected).
   bool triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
