@@ -6,20 +6,17 @@
 
 namespace acsmesh::prep {
 
-std::vector<Eigen::Vector3d> compute_face_normals(const FlatMesh& flat, PolyMesh& mesh) {
+void compute_face_normals(const FlatMesh& flat, PolyMesh& mesh) {
   const std::size_t nf = flat.num_faces();
-  std::vector<Eigen::Vector3d> normals(nf);
   for (std::size_t f = 0; f < nf; ++f) {
     const std::span<const std::uint32_t> ids(flat.corners.data() + flat.face_start[f],
                                              flat.face_start[f + 1] - flat.face_start[f]);
     Eigen::Vector3d n = newell(flat.points, ids);
     const double len = n.norm();
     if (len > 0.0) n /= len;
-    normals[f] = n;
     mesh.set_normal(OpenMesh::FaceHandle(static_cast<int>(f)),
                     OpenMesh::Vec3d(n.x(), n.y(), n.z()));
   }
-  return normals;
 }
 
 }  // namespace acsmesh::prep

@@ -75,13 +75,12 @@ void build_halfedge_mesh(const FlatMesh& flat, const EdgeTable& table,
                          const std::vector<std::uint8_t>& orientation_cut, PreparedMesh& out);
 
 // Newell normals of the (oriented) flat faces into the mesh's face normal property, whose faces
-// are the flat faces in order; returns them too (unit or zero).
-std::vector<Eigen::Vector3d> compute_face_normals(const FlatMesh& flat, PolyMesh& mesh);
+// are the flat faces in order (unit or zero).
+void compute_face_normals(const FlatMesh& flat, PolyMesh& mesh);
 
-// Dihedral sharp edges with chain filtering; sets kEdgeSharp.
-void detect_sharp_edges(const PolyMesh& mesh, const std::vector<Eigen::Vector3d>& normals,
-                        const PrepOptions& options, std::vector<std::uint8_t>& edge_flags,
-                        PrepReport& report);
+// Dihedral sharp edges with chain filtering, from the mesh's face normals; sets kEdgeSharp.
+void detect_sharp_edges(const PolyMesh& mesh, const PrepOptions& options,
+                        std::vector<std::uint8_t>& edge_flags, PrepReport& report);
 
 // Flags feature vertices and corners from the feature edges.
 void mark_corners(const PolyMesh& mesh, const std::vector<std::uint8_t>& edge_flags,

@@ -53,13 +53,17 @@ PreparedMesh prepare_mesh(PolygonSoup soup, const PrepOptions& options) {
   }
   soup = PolygonSoup();  // release the input before the halfedge mesh is allocated
 
-  prep::EdgeTable table = prep::build_edge_table(flat);
-  const std::vector<std::uint8_t> cuts =
-      prep::orient_faces(flat, table, options.orient_outward, report);
-  prep::build_halfedge_mesh(flat, table, cuts, out);
+  {
+    // Scoped: nothing reads the edge table once the halfedge mesh holds the connectivity.
+    prep::EdgeTable table = prep::build_edge_table(flat);
+    const std::vector<std::uint8_t> cuts =
+        prep::orient_faces(flat, table, options.orient_outward, report);
+    prep::build_halfedge_mesh(flat, table, cuts, out);
+  }
   out.diagonal = diagonal;
-  const std::vector<Eigen::Vector3d> normals = prep::compute_face_normals(flat, out.mesh);
-  prep::detect_sharp_edges(out.mesh, normals, options, out.edge_flags, report);
+  prep::compute_face_normals(flat, out.mesh);
+  flat = prep::FlatMesh();
+  prep::detect_sharp_edges(out.mesh, options, out.edge_flags, report);
   prep::mark_corners(out.mesh, out.edge_flags, options.corner_angle_degrees, out.vertex_flags);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

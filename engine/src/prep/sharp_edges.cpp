@@ -43,10 +43,14 @@ Eigen::Vector3d pt(const PolyMesh& mesh, OpenMesh::VertexHandle v) {
   return {p[0], p[1], p[2]};
 }
 
+// Face f's unit normal, as compute_face_normals set it (the prepared mesh keeps no second copy).
+Eigen::Vector3d face_normal(const PolyMesh& mesh, int f) {
+  return to_eigen(mesh.normal(OpenMesh::FaceHandle(f)));
+}
+
 // 1 for faces whose normal says nothing about the surface: near-degenerate, folded or tilted.
-std::vector<std::uint8_t> faces_with_noisy_normals(const PolyMesh& mesh,
-                                                   const std::vector<Eigen::Vector3d>& normals,
-                                                   double cos_t, double relaxed) {
+std::vector<std::uint8_t> faces_with_noisy_normals(const PolyMesh& mesh, double cos_t,
+                                                   double relaxed) {
   std::vector<std::uint8_t> noisy(mesh.n_faces(), 0);
   std::vector<int> around;
   for (OpenMesh::FaceHandle f : mesh.faces()) {
@@ -61,7 +65,7 @@ std::vector<std::uint8_t> faces_with_noisy_normals(const PolyMesh& mesh,
       sum_len2 += (b - a).squaredNorm();
       const OpenMesh::FaceHandle g = mesh.opposite_face_handle(h);
       if (!g.is_valid()) continue;
-      const double c = normals[f.idx()].dot(normals[g.idx()]);
+      const double c = face_normal(mesh, f.idx()).dot(face_normal(mesh, g.idx()));
       opposed += c < kFoldCos;
       reversed += c < kReversedCos;
       creased += c < cos_t;
@@ -73,7 +77,7 @@ std::vector<std::uint8_t> faces_with_noisy_normals(const PolyMesh& mesh,
     bool tilted = creased >= 2 && agreeing == 0 && reversed == 0;
     for (std::size_t i = 0; tilted && i < around.size(); ++i) {
       for (std::size_t j = i + 1; tilted && j < around.size(); ++j) {
-        tilted = normals[around[i]].dot(normals[around[j]]) >= cos_t;
+        tilted = face_normal(mesh, around[i]).dot(face_normal(mesh, around[j])) >= cos_t;
       }
     }
     noisy[f.idx()] = degenerate || opposed >= 2 || tilted;
@@ -83,14 +87,13 @@ std::vector<std::uint8_t> faces_with_noisy_normals(const PolyMesh& mesh,
 
 }  // namespace
 
-void detect_sharp_edges(const PolyMesh& mesh, const std::vector<Eigen::Vector3d>& normals,
-                        const PrepOptions& options, std::vector<std::uint8_t>& edge_flags,
-                        PrepReport& report) {
+void detect_sharp_edges(const PolyMesh& mesh, const PrepOptions& options,
+                        std::vector<std::uint8_t>& edge_flags, PrepReport& report) {
   if (!options.detect_sharp_edges) return;
   const double cos_t = std::cos(options.sharp_angle_degrees * std::numbers::pi / 180.0);
   const double relaxed = cos_t + 0.5 * (1.0 - cos_t);
   const std::size_t ne = mesh.n_edges();
-  const std::vector<std::uint8_t> noisy = faces_with_noisy_normals(mesh, normals, cos_t, relaxed);
+  const std::vector<std::uint8_t> noisy = faces_with_noisy_normals(mesh, cos_t, relaxed);
 
   // n0·n1 of an interior edge; 2 (never sharp) on the boundary or beside a noisy face.
   const auto normal_dot = [&](std::size_t e) {
@@ -98,7 +101,7 @@ void detect_sharp_edges(const PolyMesh& mesh, const std::vector<Eigen::Vector3d>
     const OpenMesh::FaceHandle f1 = mesh.face_handle(OpenMesh::HalfedgeHandle(2 * int(e) + 1));
     if (!f0.is_valid() || !f1.is_valid()) return 2.0;
     if (noisy[f0.idx()] || noisy[f1.idx()]) return 2.0;
-    return normals[f0.idx()].dot(normals[f1.idx()]);
+    return face_normal(mesh, f0.idx()).dot(face_normal(mesh, f1.idx()));
   };
   const auto ends = [&](std::size_t e) {
     const OpenMesh::HalfedgeHandle h(2 * int(e));
