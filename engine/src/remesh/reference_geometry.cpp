@@ -121,25 +121,19 @@ ReferenceGeometry::ReferenceGeometry(const PreparedMesh& prepared,
     throw std::invalid_argument("ReferenceGeometry: triangulated mesh flags do not match it");
   }
 
-  d.points.resize(tm.n_vertices());
-  for (auto v : tm.vertices()) d.points[v.idx()] = to_eigen(tm.point(v));
-  d.triangles.resize(tm.n_faces());
-  d.triangle_patch.resize(tm.n_faces());
-  for (auto f : tm.faces()) {
-    int k = 0;
-    for (auto v : tm.fv_range(f)) d.triangles[f.idx()][k++] = static_cast<std::uint32_t>(v.idx());
-    d.triangle_patch[f.idx()] = triangles.face_polygon[f.idx()];
-  }
+  // The patch of each polygon. The input's own arrays are filled after `prepared` is freed:
+  // beside it and the start mesh they were bunny_loop2's memory peak (317 MB).
+  std::vector<std::uint32_t> polygon_patch;
   {
     // Scoped: the workers' gatherers index `prepared`.
     const std::size_t nf = prepared.mesh.n_faces();
-    for (std::uint32_t p : d.triangle_patch) {
+    for (std::uint32_t p : triangles.face_polygon) {
       if (p >= nf) throw std::invalid_argument("ReferenceGeometry: face_polygon out of range");
     }
     // Seeds first; a claimed polygon whose seed has no fit over the full rings (a fallback to
     // fewer rings leaves it on the edge of the fitted points, or outside) gets its own fit.
     std::vector<std::uint32_t> seeds;
-    std::vector<std::uint32_t> polygon_patch = group_polygons(prepared, seeds);
+    polygon_patch = group_polygons(prepared, seeds);
     struct Worker {
       explicit Worker(const PreparedMesh& pm) : gatherer(pm) {}
       NeighbourhoodGatherer gatherer;
@@ -179,9 +173,19 @@ ReferenceGeometry::ReferenceGeometry(const PreparedMesh& prepared,
       d.patches.resize(seeds.size());
       fit_all(grouped, own_layers);
     }
-    for (std::uint32_t& p : d.triangle_patch) p = polygon_patch[p];
   }
   if (done_with_prepared) done_with_prepared();  // prepared is not read from here on
+
+  d.points.resize(tm.n_vertices());
+  for (auto v : tm.vertices()) d.points[v.idx()] = to_eigen(tm.point(v));
+  d.triangles.resize(tm.n_faces());
+  d.triangle_patch.resize(tm.n_faces());
+  for (auto f : tm.faces()) {
+    int k = 0;
+    for (auto v : tm.fv_range(f)) d.triangles[f.idx()][k++] = static_cast<std::uint32_t>(v.idx());
+    d.triangle_patch[f.idx()] = polygon_patch[triangles.face_polygon[f.idx()]];
+  }
+  std::vector<std::uint32_t>().swap(polygon_patch);
 
   d.vertex_triangle_start.assign(tm.n_vertices() + 1, 0);
   for (const auto& t : d.triangles) {
