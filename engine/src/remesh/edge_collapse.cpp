@@ -18,6 +18,7 @@
 
 #include "acsmesh/prepared_mesh.hpp"
 #include "remesh/collapse_link_condition.hpp"
+#include "remesh/collapse_queue.hpp"
 #include "remesh/remesh_state.hpp"
 
 namespace acsmesh::remesh_ops {
@@ -230,20 +231,6 @@ constexpr std::size_t kBatch = 1024;
 constexpr std::size_t kParallelQueue = 4 * kBatch;
 constexpr std::size_t kChoiceGrain = 64;
 
-// A queued edge in 12 bytes, not std::pair<double, int>'s 16: on a fine start mesh nearly every
-// edge is queued, at the remesh's memory peak (bunny_loop2: 27 -> 20 MB). Same order as the
-// pair's (length, then index).
-#pragma pack(push, 4)
-struct QueuedEdge {
-  double length;
-  int edge;
-  friend bool operator<(const QueuedEdge& a, const QueuedEdge& b) {
-    return a.length < b.length || (!(b.length < a.length) && a.edge < b.edge);
-  }
-};
-#pragma pack(pop)
-static_assert(sizeof(QueuedEdge) == 12);
-
 }  // namespace
 
 std::size_t collapse_short_edges(RemeshState& s) {
@@ -256,10 +243,10 @@ std::size_t collapse_short_edges(RemeshState& s) {
   for (auto e : m.edges()) {
     if (m.status(e).deleted()) continue;
     const double l = s.edge_length(e);
-    if (l < collapse_threshold(s, e)) queue.push_back({l, e.idx()});
+    if (l < collapse_threshold(s, e)) queue.push_back({static_cast<float>(l), e.idx()});
   }
-  // The (length, index) pairs are distinct, so any sort gives the same order.
-  tbb::parallel_sort(queue.begin(), queue.end());
+  // The mesh has not changed since the lengths were taken, so they are the same when asked again.
+  sort_by_length(queue, [&](int e) { return s.edge_length(OpenMesh::EdgeHandle(e)); });
   // Shortest first, each edge against the mesh its predecessors left. The collapses of a batch
   // are chosen ahead in parallel against the mesh as the batch starts; in turn, a choice whose
   // edge's surroundings changed since is made again, so the result is the one of choosing for
