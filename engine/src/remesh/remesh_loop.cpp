@@ -106,8 +106,8 @@ bool feature_vertex_normal(const remesh_ops::RemeshState& s, OpenMesh::VertexHan
                            std::vector<OpenMesh::FaceHandle>& queue, Eigen::Vector3d& normal) {
   const TriMesh& m = s.mesh;
   if (m.is_boundary(v)) return false;
-  const double radius =
-      1.0 / s.vd(v).tinv.full().norm();        // Frobenius norm: at most the shortest unit
+  // Frobenius norm: at most the shortest unit.
+  const double radius = 1.0 / s.vd(v).tinv.full().norm();
   std::vector<OpenMesh::HalfedgeHandle> cuts;  // one per sector: face(h) is its first face
   for (auto h : m.voh_range(v)) {
     if (s.ed(m.edge_handle(h)).flags != 0) cuts.push_back(h);
