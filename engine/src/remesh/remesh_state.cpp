@@ -43,13 +43,15 @@ SymmetricMatrix3d RemeshState::tinv_at(const Eigen::Vector3d& q) const {
   // anisotropies a metric has; the eigendecomposition stays as the fallback.
   const Metric metric = cs.metric_at(q);
   const Eigen::Matrix3d& t = metric.length_form();
+  const auto symmetric_part = [](const Eigen::Matrix3d& m) {
+    return SymmetricMatrix3d(0.5 * (m + m.transpose()));
+  };
   const double det = t.determinant();
   if (det > 0 && std::isfinite(det)) {
     const Eigen::Matrix3d inv = t.inverse();
-    if (inv.allFinite()) return SymmetricMatrix3d(0.5 * (inv + inv.transpose()));
+    if (inv.allFinite()) return symmetric_part(inv);
   }
-  const Eigen::Matrix3d inv = metric.inverse_length_form();
-  return SymmetricMatrix3d(0.5 * (inv + inv.transpose()));
+  return symmetric_part(metric.inverse_length_form());
 }
 
 double RemeshState::edge_length(OpenMesh::EdgeHandle e) const {

@@ -32,12 +32,14 @@ class SymmetricMatrix3d {
   // The entrywise mean of three, as (a + b + c) / 3 of the full matrices.
   static SymmetricMatrix3d mean(const SymmetricMatrix3d& a, const SymmetricMatrix3d& b,
                                 const SymmetricMatrix3d& c) {
-    SymmetricMatrix3d m;
-    for (int i = 0; i < 6; ++i) m.e_[i] = (a.e_[i] + b.e_[i] + c.e_[i]) / 3.0;
-    return m;
+    std::array<double, 6> e;
+    for (int i = 0; i < 6; ++i) e[i] = (a.e_[i] + b.e_[i] + c.e_[i]) / 3.0;
+    return SymmetricMatrix3d(e);
   }
 
  private:
+  explicit SymmetricMatrix3d(const std::array<double, 6>& e) : e_(e) {}
+
   std::array<double, 6> e_;  // (0,0), (1,0), (2,0), (1,1), (2,1), (2,2)
 };
 
