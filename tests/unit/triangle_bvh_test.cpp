@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -250,6 +251,75 @@ TEST(TriangleBvh, ParallelBuildGivesTheSameTreeForAnyThreadCount) {
     EXPECT_EQ(a.point, b.point);
     const double expected = brute_force_squared(s, p);
     EXPECT_NEAR(a.squared_distance, expected, 1e-12 * (1 + expected));
+  }
+}
+
+// The brute-force answer with the BVH's tie rule: the lowest index of the nearest triangles.
+std::uint32_t brute_force_triangle(const TriangleSet& s, const Eigen::Vector3d& p) {
+  double best = std::numeric_limits<double>::infinity();
+  std::uint32_t index = 0;
+  for (std::uint32_t i = 0; i < s.triangles.size(); ++i) {
+    const auto& t = s.triangles[i];
+    const double d2 = closest_point_on_triangle(p, s.points[t[0]], s.points[t[1]], s.points[t[2]])
+                          .squared_distance;
+    if (d2 < best) {
+      best = d2;
+      index = i;
+    }
+  }
+  return index;
+}
+
+// Boxes are kept in float. Far from the origin a float step (0.125 at 1e6) is a hundred times
+// the sphere's size, so boxes rounded to the nearest float instead of outwards would cut off
+// triangles and give wrong answers.
+TEST(TriangleBvh, FarFromTheOriginBoxesStillBoundTheirTriangles) {
+  TriangleSet s = from_soup(testing::icosphere(1e-3, 3, 0.2));
+  const Eigen::Vector3d offset(1e6 + 0.3, -2e6 - 0.7, 5e5 + 0.1);
+  for (auto& p : s.points) p += offset;
+  const TriangleBvh bvh(s.points, s.triangles);
+  for (const auto& p : random_queries(s, 400, 11)) {
+    const SurfacePoint sp = bvh.closest_point(p);
+    EXPECT_EQ(sp.squared_distance, brute_force_squared(s, p));
+    EXPECT_EQ(sp.triangle, brute_force_triangle(s, p));
+  }
+}
+
+// A point above the centre of a fan is equally far from every fan triangle (their nearest
+// point is the centre itself, exactly). Whatever the triangles' order, and so wherever the
+// lowest-index one sits in the tree, that one is the answer.
+TEST(TriangleBvh, TiesGoToTheLowestTriangleIndex) {
+  constexpr int kRing = 48;
+  TriangleSet s;
+  s.points.push_back(Eigen::Vector3d::Zero());
+  for (double radius : {1.0, 2.0}) {
+    for (int i = 0; i < kRing; ++i) {
+      const double a = 2 * M_PI * i / kRing;
+      s.points.emplace_back(radius * std::cos(a), radius * std::sin(a), 0.0);
+    }
+  }
+  auto ring = [&](int r, int i) { return static_cast<std::uint32_t>(1 + r * kRing + i % kRing); };
+  std::vector<std::array<std::uint32_t, 3>> fan, outer;
+  for (int i = 0; i < kRing; ++i) {
+    fan.push_back({0, ring(0, i), ring(0, i + 1)});
+    outer.push_back({ring(0, i), ring(1, i), ring(1, i + 1)});
+    outer.push_back({ring(0, i), ring(1, i + 1), ring(0, i + 1)});
+  }
+  std::mt19937_64 rng(5);
+  for (int trial = 0; trial < 20; ++trial) {
+    s.triangles = fan;
+    s.triangles.insert(s.triangles.end(), outer.begin(), outer.end());
+    std::shuffle(s.triangles.begin(), s.triangles.end(), rng);
+    std::uint32_t lowest = ~0u;
+    for (std::uint32_t i = 0; i < s.triangles.size(); ++i) {
+      if (s.triangles[i][0] == 0) lowest = std::min(lowest, i);
+    }
+    const TriangleBvh bvh(s.points, s.triangles);
+    for (double h : {0.0, 0.25, 3.0}) {
+      const SurfacePoint sp = bvh.closest_point({0, 0, h});
+      EXPECT_EQ(sp.squared_distance, h * h);
+      EXPECT_EQ(sp.triangle, lowest) << "trial " << trial << ", height " << h;
+    }
   }
 }
 

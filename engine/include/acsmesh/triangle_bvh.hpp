@@ -54,7 +54,8 @@ class TriangleBvh {
   // Exact closest point on the triangle set; precondition !empty().
   SurfacePoint closest_point(const Eigen::Vector3d& p) const;
   // As closest_point, but only looks for points closer than sqrt(max_squared_distance);
-  // returns false (and leaves out untouched) when there is none.
+  // returns false (and leaves out untouched) when there is none. Of triangles at the same
+  // distance the lowest index wins, so the answer does not depend on the order of the search.
   bool closest_point_within(const Eigen::Vector3d& p, double max_squared_distance,
                             SurfacePoint& out) const;
 
@@ -77,8 +78,11 @@ class TriangleBvh {
   std::size_t node_count() const { return nodes_.size(); }
 
  private:
+  // A box's corners are rounded outwards to float: a box never shrinks, so it still bounds
+  // its triangles, in 32 bytes a node where doubles took 56 (bunny_loop2: 13 MB through the
+  // remesh's memory peak).
   struct Node {
-    Eigen::Vector3d lo, hi;
+    std::array<float, 3> lo{}, hi{};
     // Leaf: first leaf-order triangle and count (> 0). Inner: count = 0, first = right child
     // (the left child is the next node).
     std::uint32_t first = 0, count = 0;

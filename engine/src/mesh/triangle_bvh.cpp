@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -49,10 +50,28 @@ SurfacePoint closest_on_degenerate(const Eigen::Vector3d& p, const Eigen::Vector
   return s;
 }
 
-double box_squared_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& lo,
-                            const Eigen::Vector3d& hi) {
-  const Eigen::Vector3d d = (lo - p).cwiseMax(p - hi).cwiseMax(0.0);
-  return d.squaredNorm();
+double box_squared_distance(const Eigen::Vector3d& p, const std::array<float, 3>& lo,
+                            const std::array<float, 3>& hi) {
+  const Eigen::Vector3d l = Eigen::Map<const Eigen::Vector3f>(lo.data()).cast<double>();
+  const Eigen::Vector3d h = Eigen::Map<const Eigen::Vector3f>(hi.data()).cast<double>();
+  return (l - p).cwiseMax(p - h).cwiseMax(0.0).squaredNorm();
+}
+
+// The float at or below x, and at or above it (a box rounded outwards; past float's range,
+// the infinities).
+constexpr float kFloatMax = std::numeric_limits<float>::max();
+float float_below(double x) {
+  if (!(x >= -kFloatMax)) return -std::numeric_limits<float>::infinity();
+  if (x > kFloatMax) return kFloatMax;
+  const auto f = static_cast<float>(x);
+  return static_cast<double>(f) > x ? std::nextafter(f, -std::numeric_limits<float>::infinity())
+                                    : f;
+}
+float float_above(double x) {
+  if (!(x <= kFloatMax)) return std::numeric_limits<float>::infinity();
+  if (x < -kFloatMax) return -kFloatMax;
+  const auto f = static_cast<float>(x);
+  return static_cast<double>(f) < x ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
 }
 
 }  // namespace
@@ -191,12 +210,16 @@ void TriangleBvh::build() {
       Node node;
       const std::uint32_t count = end - begin;
       if (count <= kLeafSize) {
-        node.lo = node.hi = points[triangles[order[begin]][0]];
+        Eigen::Vector3d lo = points[triangles[order[begin]][0]], hi = lo;
         for (std::uint32_t i = begin; i < end; ++i) {
           for (std::uint32_t v : triangles[order[i]]) {
-            node.lo = node.lo.cwiseMin(points[v]);
-            node.hi = node.hi.cwiseMax(points[v]);
+            lo = lo.cwiseMin(points[v]);
+            hi = hi.cwiseMax(points[v]);
           }
+        }
+        for (int k = 0; k < 3; ++k) {
+          node.lo[k] = float_below(lo[k]);
+          node.hi[k] = float_above(hi[k]);
         }
         // Leaves come left to right, so a leaf's range of `order` is its leaf order.
         node.first = begin;
@@ -224,8 +247,10 @@ void TriangleBvh::build() {
         (*this)(begin, mid, left);
         (*this)(mid, end, right);
       }
-      node.lo = nodes[left].lo.cwiseMin(nodes[right].lo);
-      node.hi = nodes[left].hi.cwiseMax(nodes[right].hi);
+      for (int k = 0; k < 3; ++k) {
+        node.lo[k] = std::min(nodes[left].lo[k], nodes[right].lo[k]);
+        node.hi[k] = std::max(nodes[left].hi[k], nodes[right].hi[k]);
+      }
       node.first = right;
       nodes[index] = node;
     }
@@ -256,14 +281,17 @@ bool TriangleBvh::closest_point_within(const Eigen::Vector3d& p, double max_squa
   stack[top++] = {0, box_squared_distance(p, nodes_[0].lo, nodes_[0].hi)};
   while (top > 0) {
     const Entry e = stack[--top];
-    if (e.distance >= best) continue;
+    // A box at the best distance may still hold a tie of lower index; the margin keeps the
+    // box distance's own rounding from cutting such a tie off.
+    if (e.distance > best * (1 + 1e-12) || (e.distance >= best && !found)) continue;
     const Node& node = nodes_[e.node];
     if (node.count > 0) {
       for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
         const std::uint32_t id = leaf_triangles_[i];
         const auto& t = triangles_[id];
         SurfacePoint s = closest_point_on_triangle(p, points_[t[0]], points_[t[1]], points_[t[2]]);
-        if (s.squared_distance < best) {
+        if (s.squared_distance < best ||
+            (found && s.squared_distance == best && id < out.triangle)) {
           best = s.squared_distance;
           s.triangle = id;
           out = s;
