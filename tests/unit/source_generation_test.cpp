@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -142,6 +143,51 @@ TEST(SourceGeneration, IdenticalForOneAndTwoThreads) {
     ASSERT_EQ(a.sources[i].position, b.sources[i].position) << i;
     ASSERT_TRUE(a.sources[i].metric == b.sources[i].metric) << i;
   }
+}
+
+// Streamed sources are generate_mesh_sources's, in its order, in several pieces handed over one
+// call at a time; the contour sources come last, as there. The reuse modes hand everything
+// over at once.
+TEST(SourceGeneration, StreamedInOrderOnePieceAtATime) {
+  const PreparedMesh t1 = prepare_mesh(generate_t1_mesh({.seed = 3, .target_vertices = 4000}));
+  const PreparedMesh cylinder = prepare_mesh(read_mesh_file(ACSMESH_TEST_DATA_DIR "/cylinder.obj"));
+  for (const PreparedMesh* prepared : {&t1, &cylinder}) {
+    for (ReuseMode reuse : {ReuseMode::kFaceOnly, ReuseMode::kFirstRing}) {
+      SourceGenerationOptions o = SourceGenerationOptions::for_diagonal(prepared->diagonal);
+      o.reuse = reuse;
+      o.threads = 2;
+      const GeneratedSources all = generate_mesh_sources(*prepared, o);
+      std::vector<MetricSource> streamed;
+      std::atomic<int> inside{0};
+      int pieces = 0, overlaps = 0;
+      const SourceStatistics stats =
+          stream_mesh_sources(*prepared, o, [&](std::span<const MetricSource> piece) {
+            if (inside.fetch_add(1) != 0) ++overlaps;
+            ++pieces;
+            streamed.insert(streamed.end(), piece.begin(), piece.end());
+            inside.fetch_sub(1);
+          });
+      EXPECT_EQ(overlaps, 0);
+      ASSERT_EQ(streamed.size(), all.sources.size());
+      for (std::size_t i = 0; i < streamed.size(); ++i) {
+        ASSERT_EQ(streamed[i].position, all.sources[i].position) << i;
+        ASSERT_TRUE(streamed[i].metric == all.sources[i].metric) << i;
+        ASSERT_EQ(streamed[i].origin, all.sources[i].origin) << i;
+      }
+      EXPECT_EQ(stats.fits, all.stats.fits);
+      EXPECT_EQ(stats.face_sources, all.stats.face_sources);
+      EXPECT_EQ(stats.contour_sources, all.stats.contour_sources);
+      if (reuse == ReuseMode::kFaceOnly && prepared == &t1) {
+        EXPECT_GT(pieces, 4);  // ~8 000 faces in pieces of 1 024
+      } else if (reuse != ReuseMode::kFaceOnly) {
+        EXPECT_EQ(pieces, 1);
+      }
+    }
+  }
+  EXPECT_GT(
+      generate_mesh_sources(cylinder, SourceGenerationOptions::for_diagonal(cylinder.diagonal))
+          .stats.contour_sources,
+      0u);
 }
 
 // T1: the face sources ("0") against the analytic "F" metrics at the same points.

@@ -45,11 +45,15 @@ class OctreeControlSpace final : public ControlSpace {
   ControlSpaceUpdateReport update(std::span<const MetricSource> sources,
                                   bool smooth = true) override;
   ControlSpaceUpdateReport smooth() override;
+  // INT insertion without smoothing or change tracking: a build fed piece by piece. Sources
+  // inserted in build's order into a new space, then smooth(), give build()'s field bit for
+  // bit. Each piece is validated first.
+  void insert_unsmoothed(std::span<const MetricSource> sources);
 
   ControlSpaceStats stats() const override;
   void for_each_leaf(const std::function<void(const ControlSpaceLeaf&)>& f) const override;
-  void for_each_node(const std::function<void(std::int64_t, const Eigen::Vector3d&,
-                                              const Metric&)>& f) const override;
+  void for_each_node(const std::function<void(std::int64_t, const Eigen::Vector3d&, const Metric&)>&
+                         f) const override;
 
   const ControlSpaceParameters& parameters() const override;
   const Eigen::AlignedBox3d& box() const override;

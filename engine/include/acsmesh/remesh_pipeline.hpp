@@ -102,8 +102,10 @@ struct PipelineOutput {
 // The control-space stages: metric sources of prepared and the octree built from them.
 struct BuiltControlSpace {
   std::unique_ptr<OctreeControlSpace> space;
-  SourceStatistics sources;    // what the source stage measured
-  double build_seconds = 0.0;  // the octree build incl. gradation
+  // What the source stage measured. With INT the sources are inserted as they are made, so
+  // its seconds include that insertion and build_seconds is the gradation smoothing alone.
+  SourceStatistics sources;
+  double build_seconds = 0.0;  // the octree build incl. gradation (INT: the gradation)
 };
 
 // The control-space stages with their statistics: the sources of prepared measured with

@@ -6,7 +6,9 @@
 
 #include <array>
 #include <cstddef>
+#include <functional>
 #include <optional>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -74,5 +76,16 @@ struct GeneratedSources {
 
 GeneratedSources generate_mesh_sources(const PreparedMesh& prepared,
                                        const SourceGenerationOptions& options);
+
+// Receives sources in generate_mesh_sources's order, a piece at a time, one call at a time.
+using SourceConsumer = std::function<void(std::span<const MetricSource>)>;
+
+// The sources of generate_mesh_sources, in the same order, handed to `consume` piece by piece
+// while later faces are still being fitted (face-only mode; the reuse modes, and
+// keep_face_curvatures, generate all first and hand them over at once). The statistics'
+// seconds include the time spent in `consume`.
+SourceStatistics stream_mesh_sources(const PreparedMesh& prepared,
+                                     const SourceGenerationOptions& options,
+                                     const SourceConsumer& consume);
 
 }  // namespace acsmesh

@@ -57,6 +57,12 @@ ControlSpaceUpdateReport OctreeControlSpace::build(std::span<const MetricSource>
   return r;
 }
 
+void OctreeControlSpace::insert_unsmoothed(std::span<const MetricSource> sources) {
+  validate_sources(sources, d_->box);
+  std::vector<std::int32_t> touched;
+  acs::insert_sources_int(*d_, sources, touched);
+}
+
 void OctreeControlSpace::set_cell_limit(std::size_t max_cells) {
   d_->max_cells = max_cells;
 }

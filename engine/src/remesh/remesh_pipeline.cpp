@@ -167,15 +167,25 @@ BuiltControlSpace build_octree_control_space(const PreparedMesh& prepared,
   so.neighbourhood.layers = p.layers;
   so.reuse = p.reuse;
   so.threads = p.threads;
-  GeneratedSources generated = generate_mesh_sources(prepared, so);
   ControlSpaceParameters cp;
   cp.h_min = so.sizing.h_min;
   cp.h_max = so.sizing.h_max;
   cp.beta = p.gradation;
   BuiltControlSpace out;
+  out.space = std::make_unique<OctreeControlSpace>(bounding_box(prepared.mesh), cp);
+  if (p.method == BuildMethod::kIntersection) {
+    // INT inserts in the sources' order, one at a time: it runs beside the fits of later faces
+    // (its time falls in the sources stage) and gives build()'s field bit for bit.
+    out.sources = stream_mesh_sources(
+        prepared, so, [&](std::span<const MetricSource> s) { out.space->insert_unsmoothed(s); });
+    const auto t0 = Clock::now();
+    out.space->smooth();
+    out.build_seconds = seconds_since(t0);
+    return out;
+  }
+  GeneratedSources generated = generate_mesh_sources(prepared, so);
   out.sources = generated.stats;
   const auto t0 = Clock::now();
-  out.space = std::make_unique<OctreeControlSpace>(bounding_box(prepared.mesh), cp);
   out.space->build(generated.sources, p.method);
   out.build_seconds = seconds_since(t0);
   return out;

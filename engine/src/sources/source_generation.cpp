@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
 #include <Eigen/Geometry>
 
@@ -256,6 +258,62 @@ void generate_face_only(const PreparedMesh& prepared, const SourceGenerationOpti
   }
 }
 
+// Mode "0" streamed: chunks of faces are fitted in parallel and handed to `consume` in face
+// order as they complete, so a sequential consumer (the control space's INT insertion) runs
+// beside the fits of later chunks. The sequence handed over is generate_face_only's: face
+// sources in face order, then the contour sources chunk by chunk. A bounded number of chunks
+// is in flight, so the sources are never all held at once.
+void stream_face_only(const PreparedMesh& prepared, const SourceGenerationOptions& options,
+                      const SourceConsumer& consume, SourceStatistics& stats) {
+  const std::size_t n = prepared.mesh.n_faces();
+  constexpr std::size_t kChunk = 1024;
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  struct Piece {
+    std::vector<MetricSource> faces, contours;
+    SourceStatistics stats;
+  };
+  tbb::enumerable_thread_specific<FaceWorker> workers(
+      [&] { return FaceWorker(prepared, options); });
+  std::vector<MetricSource> contours;
+  std::size_t next = 0;
+  const auto tokens = static_cast<std::size_t>(4 * tbb::this_task_arena::max_concurrency());
+  tbb::parallel_pipeline(
+      tokens, tbb::make_filter<void, std::size_t>(tbb::filter_mode::serial_in_order,
+                                                  [&](tbb::flow_control& control) -> std::size_t {
+                                                    if (next == chunks) control.stop();
+                                                    return next++;
+                                                  }) &
+                  tbb::make_filter<std::size_t, std::shared_ptr<Piece>>(
+                      tbb::filter_mode::parallel,
+                      [&](std::size_t c) {
+                        auto piece = std::make_shared<Piece>();
+                        FaceWorker& worker = workers.local();
+                        for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
+                          OpenMesh::FaceHandle f(static_cast<int>(i));
+                          double tolerance = 0.0;
+                          QuadricFit q = worker.fit(f, tolerance);
+                          count_fit(q, piece->stats);
+                          if (!q.ok()) continue;
+                          MetricSource source;
+                          FaceCurvature fc;
+                          if (!worker.face_source(q, f, source, fc)) continue;
+                          piece->faces.push_back(source);
+                          ++piece->stats.face_sources;
+                          if (options.contour_sources)
+                            worker.contour_sources(q, tolerance, f, piece->contours, piece->stats);
+                        }
+                        return piece;
+                      }) &
+                  tbb::make_filter<std::shared_ptr<Piece>, void>(
+                      tbb::filter_mode::serial_in_order, [&](const std::shared_ptr<Piece>& piece) {
+                        add_stats(stats, piece->stats);
+                        contours.insert(contours.end(), piece->contours.begin(),
+                                        piece->contours.end());
+                        if (!piece->faces.empty()) consume(piece->faces);
+                      }));
+  if (!contours.empty()) consume(contours);
+}
+
 // Modes "01"/"012": greedy in face order; a fit also serves the uncovered faces of its first
 // one or two rings that pass the reuse checks. Sequential, hence deterministic.
 void generate_with_reuse(const PreparedMesh& prepared, const SourceGenerationOptions& options,
@@ -330,6 +388,11 @@ void generate_with_reuse(const PreparedMesh& prepared, const SourceGenerationOpt
   result.sources.insert(result.sources.end(), contours.begin(), contours.end());
 }
 
+tbb::task_arena source_arena(const SourceGenerationOptions& options) {
+  return tbb::task_arena(options.threads > 0 ? options.threads
+                                             : tbb::this_task_arena::max_concurrency());
+}
+
 }  // namespace
 
 GeneratedSources generate_mesh_sources(const PreparedMesh& prepared,
@@ -340,9 +403,7 @@ GeneratedSources generate_mesh_sources(const PreparedMesh& prepared,
   result.stats.faces = prepared.mesh.n_faces();
   if (options.keep_face_curvatures) result.face_curvatures.assign(prepared.mesh.n_faces(), {});
   if (options.reuse == ReuseMode::kFaceOnly) {
-    const int threads =
-        options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
-    tbb::task_arena arena(threads);
+    tbb::task_arena arena = source_arena(options);
     arena.execute([&] { generate_face_only(prepared, options, result); });
   } else {
     generate_with_reuse(prepared, options, result);
@@ -350,6 +411,25 @@ GeneratedSources generate_mesh_sources(const PreparedMesh& prepared,
   result.stats.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
+}
+
+SourceStatistics stream_mesh_sources(const PreparedMesh& prepared,
+                                     const SourceGenerationOptions& options,
+                                     const SourceConsumer& consume) {
+  if (options.reuse != ReuseMode::kFaceOnly || options.keep_face_curvatures) {
+    // The reuse modes are sequential anyway: all first, then handed over at once.
+    GeneratedSources all = generate_mesh_sources(prepared, options);
+    if (!all.sources.empty()) consume(all.sources);
+    return all.stats;
+  }
+  validate(options);
+  const auto t0 = std::chrono::steady_clock::now();
+  SourceStatistics stats;
+  stats.faces = prepared.mesh.n_faces();
+  tbb::task_arena arena = source_arena(options);
+  arena.execute([&] { stream_face_only(prepared, options, consume, stats); });
+  stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return stats;
 }
 
 }  // namespace acsmesh
