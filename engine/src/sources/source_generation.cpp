@@ -195,76 +195,15 @@ void add_stats(SourceStatistics& total, const SourceStatistics& part) {
   total.contour_failed += part.contour_failed;
 }
 
-// Mode "0": every face fits on its own; faces are independent, so chunks run in parallel, each
-// face's source into its own slot of the result (identical output for any thread count).
-void generate_face_only(const PreparedMesh& prepared, const SourceGenerationOptions& options,
-                        GeneratedSources& result) {
-  const std::size_t n = prepared.mesh.n_faces();
-  constexpr std::size_t kChunk = 1024;
-  const std::size_t chunks = (n + kChunk - 1) / kChunk;
-  struct Chunk {
-    std::vector<MetricSource> contours;
-    SourceStatistics stats;
-  };
-  std::vector<Chunk> parts(chunks);
-  // Slots rather than per-chunk lists concatenated afterwards: the concatenation held
-  // bunny_loop2's 1.1 M face sources (104 bytes each) twice, +110 MB at the control-space
-  // stage's memory peak.
-  std::vector<MetricSource>& sources = result.sources;
-  const std::size_t first = sources.size();
-  // Room for the contour sources too, at most one a face beside each feature edge: appending
-  // them must not reallocate (and copy) the face sources.
-  std::size_t most_contours = 0;
-  if (options.contour_sources) {
-    for (auto e : prepared.mesh.edges()) {
-      if (prepared.is_feature_edge(e)) most_contours += prepared.mesh.is_boundary(e) ? 1 : 2;
-    }
-  }
-  sources.reserve(first + n + most_contours);
-  sources.resize(first + n);
-  std::vector<std::uint8_t> filled(n, 0);
-  // One worker per thread: its scratch marks span the whole mesh, too costly to build per chunk.
-  tbb::enumerable_thread_specific<FaceWorker> workers(
-      [&] { return FaceWorker(prepared, options); });
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1), [&](const auto& range) {
-    FaceWorker& worker = workers.local();
-    for (std::size_t c = range.begin(); c != range.end(); ++c) {
-      Chunk& part = parts[c];
-      for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
-        OpenMesh::FaceHandle f(static_cast<int>(i));
-        double tolerance = 0.0;
-        QuadricFit q = worker.fit(f, tolerance);
-        count_fit(q, part.stats);
-        if (!q.ok()) continue;
-        FaceCurvature fc;
-        if (!worker.face_source(q, f, sources[first + i], fc)) continue;
-        filled[i] = 1;
-        ++part.stats.face_sources;
-        if (options.keep_face_curvatures) result.face_curvatures[i] = fc;
-        if (options.contour_sources)
-          worker.contour_sources(q, tolerance, f, part.contours, part.stats);
-      }
-    }
-  });
-  // Close the gaps of faces without a source, in face order.
-  std::size_t kept = first;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (filled[i]) sources[kept++] = sources[first + i];
-  }
-  sources.resize(kept);
-  for (const Chunk& part : parts) add_stats(result.stats, part.stats);
-  for (const Chunk& part : parts) {
-    sources.insert(sources.end(), part.contours.begin(), part.contours.end());
-  }
-}
-
-// Mode "0" streamed: chunks of faces are fitted in parallel and handed to `consume` in face
-// order as they complete, so a sequential consumer (the control space's INT insertion) runs
-// beside the fits of later chunks. The sequence handed over is generate_face_only's: face
-// sources in face order, then the contour sources chunk by chunk. A bounded number of chunks
-// is in flight, so the sources are never all held at once.
+// Mode "0": every face fits on its own, so chunks of faces are fitted in parallel (a TBB
+// pipeline) and handed to `consume` in face order as they complete: a sequential consumer (the
+// control space's INT insertion) runs beside the fits of later chunks, and the result does not
+// depend on the thread count. Face sources come in face order, then the contour sources chunk
+// by chunk. A bounded number of chunks is in flight, so a consumer that does not keep the
+// sources never holds them all. `curvatures`, when given, gets each face's curvature by index.
 void stream_face_only(const PreparedMesh& prepared, const SourceGenerationOptions& options,
-                      const SourceConsumer& consume, SourceStatistics& stats) {
+                      const SourceConsumer& consume, SourceStatistics& stats,
+                      std::vector<FaceCurvature>* curvatures) {
   const std::size_t n = prepared.mesh.n_faces();
   constexpr std::size_t kChunk = 1024;
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
@@ -272,45 +211,48 @@ void stream_face_only(const PreparedMesh& prepared, const SourceGenerationOption
     std::vector<MetricSource> faces, contours;
     SourceStatistics stats;
   };
+  // One worker per thread: its scratch marks span the whole mesh, too costly to build per chunk.
   tbb::enumerable_thread_specific<FaceWorker> workers(
       [&] { return FaceWorker(prepared, options); });
+  auto fit_chunk = [&](std::size_t c) {
+    auto piece = std::make_shared<Piece>();
+    FaceWorker& worker = workers.local();
+    for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
+      OpenMesh::FaceHandle f(static_cast<int>(i));
+      double tolerance = 0.0;
+      QuadricFit q = worker.fit(f, tolerance);
+      count_fit(q, piece->stats);
+      if (!q.ok()) continue;
+      MetricSource source;
+      FaceCurvature fc;
+      if (!worker.face_source(q, f, source, fc)) continue;
+      piece->faces.push_back(source);
+      ++piece->stats.face_sources;
+      if (curvatures) (*curvatures)[i] = fc;
+      if (options.contour_sources) {
+        worker.contour_sources(q, tolerance, f, piece->contours, piece->stats);
+      }
+    }
+    return piece;
+  };
   std::vector<MetricSource> contours;
   std::size_t next = 0;
+  auto next_chunk = [&](tbb::flow_control& control) -> std::size_t {
+    if (next == chunks) control.stop();
+    return next++;
+  };
+  auto hand_over = [&](const std::shared_ptr<Piece>& piece) {
+    add_stats(stats, piece->stats);
+    contours.insert(contours.end(), piece->contours.begin(), piece->contours.end());
+    if (!piece->faces.empty()) consume(piece->faces);
+  };
   const auto tokens = static_cast<std::size_t>(4 * tbb::this_task_arena::max_concurrency());
   tbb::parallel_pipeline(
-      tokens, tbb::make_filter<void, std::size_t>(tbb::filter_mode::serial_in_order,
-                                                  [&](tbb::flow_control& control) -> std::size_t {
-                                                    if (next == chunks) control.stop();
-                                                    return next++;
-                                                  }) &
-                  tbb::make_filter<std::size_t, std::shared_ptr<Piece>>(
-                      tbb::filter_mode::parallel,
-                      [&](std::size_t c) {
-                        auto piece = std::make_shared<Piece>();
-                        FaceWorker& worker = workers.local();
-                        for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
-                          OpenMesh::FaceHandle f(static_cast<int>(i));
-                          double tolerance = 0.0;
-                          QuadricFit q = worker.fit(f, tolerance);
-                          count_fit(q, piece->stats);
-                          if (!q.ok()) continue;
-                          MetricSource source;
-                          FaceCurvature fc;
-                          if (!worker.face_source(q, f, source, fc)) continue;
-                          piece->faces.push_back(source);
-                          ++piece->stats.face_sources;
-                          if (options.contour_sources)
-                            worker.contour_sources(q, tolerance, f, piece->contours, piece->stats);
-                        }
-                        return piece;
-                      }) &
-                  tbb::make_filter<std::shared_ptr<Piece>, void>(
-                      tbb::filter_mode::serial_in_order, [&](const std::shared_ptr<Piece>& piece) {
-                        add_stats(stats, piece->stats);
-                        contours.insert(contours.end(), piece->contours.begin(),
-                                        piece->contours.end());
-                        if (!piece->faces.empty()) consume(piece->faces);
-                      }));
+      tokens, tbb::make_filter<void, std::size_t>(tbb::filter_mode::serial_in_order, next_chunk) &
+                  tbb::make_filter<std::size_t, std::shared_ptr<Piece>>(tbb::filter_mode::parallel,
+                                                                        fit_chunk) &
+                  tbb::make_filter<std::shared_ptr<Piece>, void>(tbb::filter_mode::serial_in_order,
+                                                                 hand_over));
   if (!contours.empty()) consume(contours);
 }
 
@@ -403,8 +345,25 @@ GeneratedSources generate_mesh_sources(const PreparedMesh& prepared,
   result.stats.faces = prepared.mesh.n_faces();
   if (options.keep_face_curvatures) result.face_curvatures.assign(prepared.mesh.n_faces(), {});
   if (options.reuse == ReuseMode::kFaceOnly) {
+    // Room for the contour sources too, at most one a face beside each feature edge: appending
+    // them must not reallocate (and copy) the face sources (bunny_loop2: 1.1 M of 104 bytes).
+    std::size_t most_contours = 0;
+    if (options.contour_sources) {
+      for (auto e : prepared.mesh.edges()) {
+        if (prepared.is_feature_edge(e)) most_contours += prepared.mesh.is_boundary(e) ? 1 : 2;
+      }
+    }
+    std::vector<MetricSource>& sources = result.sources;
+    sources.reserve(prepared.mesh.n_faces() + most_contours);
     tbb::task_arena arena = source_arena(options);
-    arena.execute([&] { generate_face_only(prepared, options, result); });
+    arena.execute([&] {
+      stream_face_only(
+          prepared, options,
+          [&](std::span<const MetricSource> piece) {
+            sources.insert(sources.end(), piece.begin(), piece.end());
+          },
+          result.stats, options.keep_face_curvatures ? &result.face_curvatures : nullptr);
+    });
   } else {
     generate_with_reuse(prepared, options, result);
   }
@@ -417,7 +376,8 @@ SourceStatistics stream_mesh_sources(const PreparedMesh& prepared,
                                      const SourceGenerationOptions& options,
                                      const SourceConsumer& consume) {
   if (options.reuse != ReuseMode::kFaceOnly || options.keep_face_curvatures) {
-    // The reuse modes are sequential anyway: all first, then handed over at once.
+    // The reuse modes are sequential anyway, and the curvatures come with the whole result:
+    // all first, then handed over at once.
     GeneratedSources all = generate_mesh_sources(prepared, options);
     if (!all.sources.empty()) consume(all.sources);
     return all.stats;
@@ -427,7 +387,7 @@ SourceStatistics stream_mesh_sources(const PreparedMesh& prepared,
   SourceStatistics stats;
   stats.faces = prepared.mesh.n_faces();
   tbb::task_arena arena = source_arena(options);
-  arena.execute([&] { stream_face_only(prepared, options, consume, stats); });
+  arena.execute([&] { stream_face_only(prepared, options, consume, stats, nullptr); });
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return stats;
 }
