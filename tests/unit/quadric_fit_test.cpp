@@ -68,6 +68,27 @@ TEST(QuadricFit, NormalAtIsTheCurvaturesNormal) {
   }
 }
 
+// The reference keeps its patches as float graphs: projections move by rounding of the patch's
+// own size only, also where the coordinates are a million times that size (the origin stays
+// double; a float origin would be off by ~0.06 there).
+TEST(QuadricFit, FloatGraphProjectsLikeTheFitFarFromTheOrigin) {
+  const Eigen::Vector3d offset(1e6, -2e6, 5e5);
+  auto sphere = make_sphere(1.0);
+  std::mt19937_64 rng(14);
+  std::vector<Eigen::Vector3d> pts = patch(*sphere, 0.9, 0.4, 0.05, 40, rng);
+  for (auto& p : pts) p += offset;
+  const Eigen::Vector3d centre = sphere->point(0.9, 0.4) + offset;
+  const auto fit = QuadricFit::fit(pts, centre, (centre - offset).normalized(), INFINITY);
+  ASSERT_TRUE(fit.ok());
+  const QuadricGraph<float> compact(fit.graph());
+  std::uniform_real_distribution<double> d(-0.05, 0.05);
+  for (int i = 0; i < 100; ++i) {
+    const Eigen::Vector3d p = centre + Eigen::Vector3d(d(rng), d(rng), d(rng));
+    EXPECT_LT((compact.project(p) - fit.project(p)).norm(), 1e-7) << i;
+    EXPECT_GT(compact.normal_at(p).dot(fit.normal_at(p)), 1 - 1e-12) << i;
+  }
+}
+
 TEST(QuadricFit, RejectsAndSaysWhy) {
   std::vector<Eigen::Vector3d> few(5, Eigen::Vector3d::Zero());
   EXPECT_EQ(QuadricFit::fit(few, {0, 0, 0}, {0, 0, 1}, 1).rejection(), FitRejection::kTooFewPoints);

@@ -28,6 +28,76 @@ const char* to_string(FitRejection reason) {
   return "unknown";
 }
 
+template <typename Real>
+QuadricGraph<Real>::QuadricGraph(const Eigen::Vector3d& origin, const Eigen::Vector3d& e2,
+                                 const Eigen::Vector3d& n, double scale,
+                                 const std::array<double, 6>& c)
+    : origin_(origin), scale_(scale), e2_(e2.cast<Real>()), n_(n.cast<Real>()) {
+  for (std::size_t k = 0; k < 6; ++k) c_[k] = static_cast<Real>(c[k]);
+}
+
+template <typename Real>
+Eigen::Vector3d QuadricGraph<Real>::local(const Eigen::Vector3d& p) const {
+  Eigen::Vector3d d = (p - origin_) / scale_;
+  return {d.dot(e1()), d.dot(e2()), d.dot(normal())};
+}
+
+template <typename Real>
+double QuadricGraph<Real>::height(double x, double y) const {
+  return c(0) + c(1) * x + c(2) * y + c(3) * x * y + c(4) * x * x + c(5) * y * y;
+}
+
+template <typename Real>
+double QuadricGraph<Real>::vertical_distance(const Eigen::Vector3d& p) const {
+  Eigen::Vector3d l = local(p);
+  return std::abs(l.z() - height(l.x(), l.y())) * scale_;
+}
+
+template <typename Real>
+Eigen::Vector3d QuadricGraph<Real>::project(const Eigen::Vector3d& p) const {
+  Eigen::Vector3d l = local(p);
+  double z = height(l.x(), l.y());
+  return origin_ + scale_ * (l.x() * e1() + l.y() * e2() + z * normal());
+}
+
+template <typename Real>
+Eigen::Vector3d QuadricGraph<Real>::normal_at(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d l = local(p);
+  return graph_normal(slopes(l.x(), l.y()));
+}
+
+template <typename Real>
+PrincipalCurvatures QuadricGraph<Real>::curvatures_at(const Eigen::Vector3d& p) const {
+  Eigen::Vector3d l = local(p);
+  const double x = l.x(), y = l.y();
+  // Derivatives of the height in model units: first derivatives are scale free, second
+  // derivatives carry 1/scale.
+  const Eigen::Vector2d g = slopes(x, y);
+  const double fx = g.x(), fy = g.y();
+  const double fxx = 2 * c(4) / scale_, fxy = c(3) / scale_, fyy = 2 * c(5) / scale_;
+  const double w = std::sqrt(1 + fx * fx + fy * fy);
+  Eigen::Matrix2d first, second;
+  first << 1 + fx * fx, fx * fy, fx * fy, 1 + fy * fy;
+  second << fxx / w, fxy / w, fxy / w, fyy / w;
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix2d> solver(second, first);
+  const Eigen::Vector2d k = solver.eigenvalues();
+  const Eigen::Matrix2d v = solver.eigenvectors();
+  const int major = std::abs(k(0)) >= std::abs(k(1)) ? 0 : 1;
+  // Tangent vectors of the Monge patch, mapped to model space.
+  const Eigen::Vector3d e1 = this->e1(), e2 = this->e2(), n = normal();
+  const Eigen::Vector3d rx = e1 + fx * n, ry = e2 + fy * n;
+  PrincipalCurvatures pc;
+  pc.k1 = k(major);
+  pc.k2 = k(1 - major);
+  pc.normal = graph_normal(g);
+  pc.d1 = (v(0, major) * rx + v(1, major) * ry).normalized();
+  pc.d2 = pc.normal.cross(pc.d1).normalized();
+  return pc;
+}
+
+template class QuadricGraph<double>;
+template class QuadricGraph<float>;
+
 QuadricFit QuadricFit::fit(std::span<const Eigen::Vector3d> points, const Eigen::Vector3d& origin,
                            const Eigen::Vector3d& reference_normal, double tolerance) {
   QuadricFit q;
@@ -35,7 +105,6 @@ QuadricFit QuadricFit::fit(std::span<const Eigen::Vector3d> points, const Eigen:
     q.rejection_ = FitRejection::kTooFewPoints;
     return q;
   }
-  q.origin_ = origin;
   // Reference plane by PCA of the points around their centroid.
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (const auto& p : points) centroid += p;
@@ -57,17 +126,17 @@ QuadricFit QuadricFit::fit(std::span<const Eigen::Vector3d> points, const Eigen:
     q.rejection_ = FitRejection::kFlatPointSet;
     return q;
   }
-  q.n_ = pca.eigenvectors().col(0);
-  if (q.n_.dot(reference_normal) < 0) q.n_ = -q.n_;
-  q.e2_ = q.n_.cross(pca.eigenvectors().col(2)).normalized();  // e1 = e2 × n
-  q.scale_ = radius;
+  Eigen::Vector3d n = pca.eigenvectors().col(0);
+  if (n.dot(reference_normal) < 0) n = -n;
+  const Eigen::Vector3d e2 = n.cross(pca.eigenvectors().col(2)).normalized();  // e1 = e2 × n
+  const QuadricGraph<double> frame(origin, e2, n, radius, {});
 
   // Least squares in scaled coordinates: unknowns of similar magnitude, so the 6×6 normal
   // equations stay well conditioned and no per-face heap allocation is needed.
   Eigen::Matrix<double, 6, 6> ata = Eigen::Matrix<double, 6, 6>::Zero();
   Eigen::Matrix<double, 6, 1> atb = Eigen::Matrix<double, 6, 1>::Zero();
   for (const auto& p : points) {
-    const Eigen::Vector3d l = q.local(p);
+    const Eigen::Vector3d l = frame.local(p);
     Eigen::Matrix<double, 6, 1> row;
     row << 1.0, l.x(), l.y(), l.x() * l.y(), l.x() * l.x(), l.y() * l.y();
     ata.selfadjointView<Eigen::Lower>().rankUpdate(row);
@@ -86,65 +155,14 @@ QuadricFit QuadricFit::fit(std::span<const Eigen::Vector3d> points, const Eigen:
     q.rejection_ = FitRejection::kNonFinite;
     return q;
   }
-  for (int k = 0; k < 6; ++k) q.c_[static_cast<std::size_t>(k)] = c(k);
+  std::array<double, 6> coefficients;
+  for (int k = 0; k < 6; ++k) coefficients[static_cast<std::size_t>(k)] = c(k);
+  q.graph_ = QuadricGraph<double>(origin, e2, n, radius, coefficients);
   double max_res = 0.0;
   for (const auto& p : points) max_res = std::max(max_res, q.vertical_distance(p));
   q.max_residual_ = max_res;
   q.rejection_ = max_res <= tolerance ? FitRejection::kNone : FitRejection::kTooFarFromFit;
   return q;
-}
-
-Eigen::Vector3d QuadricFit::local(const Eigen::Vector3d& p) const {
-  Eigen::Vector3d d = (p - origin_) / scale_;
-  return {d.dot(e1()), d.dot(e2_), d.dot(n_)};
-}
-
-double QuadricFit::height(double x, double y) const {
-  return c_[0] + c_[1] * x + c_[2] * y + c_[3] * x * y + c_[4] * x * x + c_[5] * y * y;
-}
-
-double QuadricFit::vertical_distance(const Eigen::Vector3d& p) const {
-  Eigen::Vector3d l = local(p);
-  return std::abs(l.z() - height(l.x(), l.y())) * scale_;
-}
-
-Eigen::Vector3d QuadricFit::project(const Eigen::Vector3d& p) const {
-  Eigen::Vector3d l = local(p);
-  double z = height(l.x(), l.y());
-  return origin_ + scale_ * (l.x() * e1() + l.y() * e2_ + z * n_);
-}
-
-Eigen::Vector3d QuadricFit::normal_at(const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d l = local(p);
-  return graph_normal(slopes(l.x(), l.y()));
-}
-
-PrincipalCurvatures QuadricFit::curvatures_at(const Eigen::Vector3d& p) const {
-  Eigen::Vector3d l = local(p);
-  const double x = l.x(), y = l.y();
-  // Derivatives of the height in model units: first derivatives are scale free, second
-  // derivatives carry 1/scale.
-  const Eigen::Vector2d g = slopes(x, y);
-  const double fx = g.x(), fy = g.y();
-  const double fxx = 2 * c_[4] / scale_, fxy = c_[3] / scale_, fyy = 2 * c_[5] / scale_;
-  const double w = std::sqrt(1 + fx * fx + fy * fy);
-  Eigen::Matrix2d first, second;
-  first << 1 + fx * fx, fx * fy, fx * fy, 1 + fy * fy;
-  second << fxx / w, fxy / w, fxy / w, fyy / w;
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix2d> solver(second, first);
-  const Eigen::Vector2d k = solver.eigenvalues();
-  const Eigen::Matrix2d v = solver.eigenvectors();
-  const int major = std::abs(k(0)) >= std::abs(k(1)) ? 0 : 1;
-  // Tangent vectors of the Monge patch, mapped to model space.
-  const Eigen::Vector3d e1 = this->e1();
-  const Eigen::Vector3d rx = e1 + fx * n_, ry = e2_ + fy * n_;
-  PrincipalCurvatures pc;
-  pc.k1 = k(major);
-  pc.k2 = k(1 - major);
-  pc.normal = graph_normal(g);
-  pc.d1 = (v(0, major) * rx + v(1, major) * ry).normalized();
-  pc.d2 = pc.normal.cross(pc.d1).normalized();
-  return pc;
 }
 
 }  // namespace acsmesh

@@ -18,12 +18,14 @@ class TriangleBvh;
 
 namespace remesh_ops {
 
-// One per group of input polygons (0.49 M on bunny_loop2), so kept small: fit.ok() says
-// whether it holds.
+// One per group of input polygons (0.49 M on bunny_loop2), so kept small: 88 bytes, 152 with
+// the fit's doubles (31 MB more on bunny_loop2, alive through the remesh's memory peak).
 struct Patch {
-  QuadricFit fit;
-  double tolerance = 0.0;  // model units: max distance of the quadric from the input triangles
+  QuadricGraph<float> surface;  // meaningful when fitted
+  float tolerance = 0.0f;       // model units: max distance of the quadric from the input
+  bool fitted = false;
 };
+static_assert(sizeof(Patch) <= 88);
 
 struct Curve {
   std::vector<std::uint32_t> vertices;  // input vertex indices along the chain

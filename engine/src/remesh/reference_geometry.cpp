@@ -47,9 +47,11 @@ remesh_ops::Patch fit_patch(const PreparedMesh& prepared, const ControlSpace& cs
         (cs.metric_at(nb.centre).inverse_length_form() * normal.normalized()).norm();
     double tol = normal_metric > 0 ? o.tolerance / normal_metric : max_deviation;
     tol = std::min(tol, max_deviation);
-    patch.fit = QuadricFit::fit(nb.points, nb.centre, normal, tol);
-    patch.tolerance = tol;
-    if (patch.fit.ok()) {
+    const QuadricFit fit = QuadricFit::fit(nb.points, nb.centre, normal, tol);
+    if (fit.ok()) {
+      patch.surface = QuadricGraph<float>(fit.graph());
+      patch.tolerance = static_cast<float>(tol);
+      patch.fitted = true;
       layers_fitted = nb.layers_used;
       return patch;
     }
@@ -207,7 +209,7 @@ ReferenceGeometry::ReferenceGeometry(const PreparedMesh& prepared,
   d.bvh = std::make_unique<TriangleBvh>(TriangleBvh::viewing(d.points, d.triangles));
 
   d.stats.patches = d.patches.size();
-  for (const auto& p : d.patches) d.stats.patches_fitted += p.fit.ok() ? 1 : 0;
+  for (const auto& p : d.patches) d.stats.patches_fitted += p.fitted ? 1 : 0;
 
   d.build_curves(tm, triangles.edge_flags, triangles.vertex_flags);
   d.stats.curves = d.curves.size();

@@ -143,10 +143,10 @@ SurfaceProjection ReferenceGeometry::project_to_surface(const Eigen::Vector3d& p
   SurfaceProjection c = closest_on_input(p, hint);
   if (c.triangle == kNoTriangle) return c;
   const remesh_ops::Patch& patch = d.patches[d.triangle_patch[c.triangle]];
-  if (!patch.fit.ok()) return c;
-  const Eigen::Vector3d q = patch.fit.project(c.point);
+  if (!patch.fitted) return c;
+  const Eigen::Vector3d q = patch.surface.project(c.point);
   if (!q.allFinite() || (q - c.point).norm() > patch.tolerance) return c;
-  const Eigen::Vector3d n = patch.fit.normal_at(q);
+  const Eigen::Vector3d n = patch.surface.normal_at(q);
   // The quadric is valid here only while it follows the input's orientation.
   if (!n.allFinite() || n.dot(c.normal) < 0.5) return c;
   c.point = q;
