@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "acsmesh/triangle_bvh.hpp"
+#include "remesh_plate_run.hpp"
 #include "remesh_test_support.hpp"
 
 namespace acsmesh {
@@ -68,6 +69,40 @@ TEST(RemeshFarInput, ABumpBetweenOutputVerticesIsBroughtWithinTheTolerance) {
 // itself.
 TEST(RemeshFarInput, ASpikeNarrowerThanThePatchesIsReachedAtItsTip) {
   expect_plate_within_the_tolerance(plate_with_a_spike(0.02));
+}
+
+// The second run after a record measures only the input vertices whose nearness may have gone
+// with the triangles changed since; it must split exactly as measuring all of them does. On
+// the wavy plate after one collapse sweep, with some output vertices lifted between the runs
+// so that input vertices near them only become far (taking only the record's far ones misses
+// them).
+TEST(RemeshFarInput, ARecordedRunLeavesTheSameMeshAsMeasuringAll) {
+  constexpr double kTolerance = 2e-4;
+  std::size_t splits[2][2] = {{0, 0}, {0, 0}};
+  testing::OperatorRun runs[2];
+  for (int recorded = 0; recorded < 2; ++recorded) {
+    runs[recorded] = testing::run_on_wavy_plate(2, kTolerance, [&](remesh_ops::RemeshState& s) {
+      remesh_ops::collapse_short_edges(s);
+      remesh_ops::FarInputRecord record;
+      remesh_ops::FarInputRecord* r = recorded ? &record : nullptr;
+      splits[recorded][0] = remesh_ops::refine_far_input(s, 0.0, r);
+      if (recorded) EXPECT_TRUE(record.valid);
+      int k = 0;
+      for (auto v : s.mesh.vertices()) {
+        if (s.is_feature(v) || ++k % 40 != 0) continue;
+        s.stamps.tick();
+        s.mesh.set_point(v, s.mesh.point(v) + TriMesh::Point(0, 0, 1.3 * kTolerance));
+        s.stamps.changed(v);
+      }
+      splits[recorded][1] = remesh_ops::refine_far_input(s, 0.0, r);
+      return splits[recorded][1];
+    });
+  }
+  EXPECT_GT(splits[0][0], 0u);
+  EXPECT_GT(splits[0][1], 0u);
+  EXPECT_EQ(splits[0][0], splits[1][0]);
+  EXPECT_EQ(splits[0][1], splits[1][1]);
+  testing::expect_same_run(runs[0], runs[1]);
 }
 
 }  // namespace

@@ -173,6 +173,7 @@ void collapse_edge(RemeshState& s, OpenMesh::HalfedgeHandle h) {
   }
   s.stamps.tick();
   m.collapse(h);
+  s.deleted_since_compact = true;
   s.stamps.changed_with_ring(v1);  // v0's neighbours are v1's now
   for (int i = 0; i < n_merged; ++i) {
     const auto hh = m.find_halfedge(v1, merged[i].first);

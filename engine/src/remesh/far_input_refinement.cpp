@@ -12,16 +12,23 @@
 // input vertex itself when that split is valid (bunny at 2e-3: 0.246 → 0.200 % D). A face is
 // split once a round; rounds repeat while a split was made, at most kRounds times. Sequential in
 // that order, so the result does not depend on threads (distances are measured in parallel).
+//
+// A run after another (after the cleanup) need not measure every input vertex again: one that
+// was within the tolerance of a triangle still is while that triangle is in the output, so
+// only the vertices far then and those within the tolerance of a triangle gone since are
+// measured (FarInputRecord). The far ones found are the same as when measuring all.
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <utility>
 #include <vector>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include "acsmesh/triangle_bvh.hpp"
 #include "remesh/remesh_state.hpp"
@@ -41,18 +48,17 @@ struct FarPoint {
 };
 
 // Input vertices farther than the tolerance from the output, farthest first, among
-// `candidates` (empty: all of them).
+// `candidates` (null: all of them).
 std::vector<FarPoint> far_input_vertices(const RemeshState& s, double tolerance,
-                                         const std::vector<std::uint32_t>& candidates) {
+                                         const std::vector<std::uint32_t>* candidates) {
   const TriangleBvh bvh(s.mesh);
   const auto points = s.ref.input_points();
-  const std::size_t n = candidates.empty() ? points.size() : candidates.size();
+  const std::size_t n = candidates ? candidates->size() : points.size();
   std::vector<FarPoint> hit(n, FarPoint{0.0, 0, 0});
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, n, 1024), [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t k = r.begin(); k != r.end(); ++k) {
-          const std::uint32_t i =
-              candidates.empty() ? static_cast<std::uint32_t>(k) : candidates[k];
+          const std::uint32_t i = candidates ? (*candidates)[k] : static_cast<std::uint32_t>(k);
           SurfacePoint sp;
           // Only points beyond the tolerance matter: search outside it alone.
           if (bvh.closest_point_within(points[i], tolerance * tolerance, sp)) {
@@ -72,6 +78,68 @@ std::vector<FarPoint> far_input_vertices(const RemeshState& s, double tolerance,
   return far;
 }
 
+// A triangle by its corners, in a fixed order: the same triangle whatever its handle, its
+// corners' order or the mesh's compactions.
+using TriangleKey = std::array<double, 9>;
+
+std::vector<TriangleKey> triangle_keys(const TriMesh& m) {
+  std::vector<TriangleKey> keys;
+  keys.reserve(m.n_faces());
+  for (auto f : m.faces()) {
+    std::array<std::array<double, 3>, 3> c;
+    int k = 0;
+    for (auto v : m.fv_range(f)) {
+      const auto& p = m.point(v);
+      c[k++] = {p[0], p[1], p[2]};
+    }
+    std::sort(c.begin(), c.end());
+    keys.push_back(
+        {c[0][0], c[0][1], c[0][2], c[1][0], c[1][1], c[1][2], c[2][0], c[2][1], c[2][2]});
+  }
+  tbb::parallel_sort(keys.begin(), keys.end());
+  return keys;
+}
+
+// The input vertices to measure after the record's run: those far then, and those within the
+// tolerance of a recorded triangle that is no longer in the output (their nearness may have
+// gone with it). Ascending.
+std::vector<std::uint32_t> vertices_to_remeasure(const RemeshState& s, double tolerance,
+                                                 const FarInputRecord& record,
+                                                 const std::vector<TriangleKey>& now) {
+  std::vector<TriangleKey> gone;
+  std::set_difference(record.measured.begin(), record.measured.end(), now.begin(), now.end(),
+                      std::back_inserter(gone));
+  std::vector<char> remeasure(s.ref.input_points().size(), 0);
+  for (std::uint32_t v : record.far) remeasure[v] = 1;
+  if (!gone.empty()) {
+    std::vector<Eigen::Vector3d> points;
+    std::vector<std::array<std::uint32_t, 3>> triangles;
+    for (const TriangleKey& k : gone) {
+      const auto first = static_cast<std::uint32_t>(points.size());
+      for (int c = 0; c < 3; ++c) points.emplace_back(k[3 * c], k[3 * c + 1], k[3 * c + 2]);
+      triangles.push_back({first, first + 1, first + 2});
+    }
+    const TriangleBvh removed(std::move(points), std::move(triangles));
+    // A hair over the tolerance: a vertex exactly at it from a removed triangle is taken too.
+    const double radius = tolerance * (1 + 1e-9);
+    const auto input = s.ref.input_points();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, input.size(), 4096),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                          SurfacePoint sp;
+                          if (removed.closest_point_within(input[i], radius * radius, sp)) {
+                            remeasure[i] = 1;
+                          }
+                        }
+                      });
+  }
+  std::vector<std::uint32_t> out;
+  for (std::size_t i = 0; i < remeasure.size(); ++i) {
+    if (remeasure[i]) out.push_back(static_cast<std::uint32_t>(i));
+  }
+  return out;
+}
+
 // The split vertex of e at the input vertex p itself, for a far vertex that a round's split at
 // the edge's midpoint did not bring nearer: a bump narrower than the patch fits (scan noise)
 // is smoothed away by the reference, so no midpoint on it comes closer.
@@ -86,7 +154,7 @@ bool place_at_input_vertex(const RemeshState& s, OpenMesh::EdgeHandle e, const E
 
 }  // namespace
 
-std::size_t refine_far_input(RemeshState& s, double min_alpha) {
+std::size_t refine_far_input(RemeshState& s, double min_alpha, FarInputRecord* record) {
   const double tolerance = s.p.hausdorff_tolerance;
   if (!(tolerance > 0)) return 0;
   TriMesh& m = s.mesh;
@@ -94,16 +162,35 @@ std::size_t refine_far_input(RemeshState& s, double min_alpha) {
   // Each input vertex's distance in the previous round (infinity: not far then).
   std::vector<double> previous(s.ref.input_points().size(),
                                std::numeric_limits<double>::infinity());
-  std::vector<std::uint32_t> candidates;  // empty: every input vertex
+  std::vector<std::uint32_t> candidates;
+  bool measure_all = true;
   for (int round = 0; round < kRounds; ++round) {
     s.compact();  // the BVH indexes faces by handle: no deleted ones
     // After the first round only the vertices still far then are measured again: a round's
     // splits bring the surface nearer to the input, and measuring all of them each round was
     // ~9 % of bunny's pipeline.
-    const std::vector<FarPoint> far = far_input_vertices(s, tolerance, candidates);
+    const bool first_round = round == 0;
+    std::vector<TriangleKey> keys;
+    if (first_round && record) {
+      keys = triangle_keys(m);
+      if (record->valid) {
+        candidates = vertices_to_remeasure(s, tolerance, *record, keys);
+        measure_all = false;
+      }
+    }
+    const std::vector<FarPoint> far =
+        far_input_vertices(s, tolerance, measure_all ? nullptr : &candidates);
+    if (first_round && record) {
+      // Every vertex not far now is within the tolerance of one of these triangles.
+      record->measured = std::move(keys);
+      record->far.clear();
+      for (const FarPoint& f : far) record->far.push_back(f.input_vertex);
+      record->valid = true;
+    }
     if (far.empty()) break;
     candidates.clear();
     for (const FarPoint& f : far) candidates.push_back(f.input_vertex);
+    measure_all = false;
     std::vector<char> stalled(far.size(), 0);
     for (std::size_t i = 0; i < far.size(); ++i) {
       stalled[i] = far[i].distance > kStalled * previous[far[i].input_vertex];

@@ -279,9 +279,16 @@ RemeshResult remesh(TriangulatedMesh&& start, const ReferenceGeometry& reference
   // few triangles the loop's rules leave far below the α aim are cleaned, and the refinement
   // runs again for what the cleanup's collapses and moves undid (they are guarded from the
   // output's side only), now keeping the cleanup's α target (docs/remeshing.md).
-  remesh_ops::refine_far_input(s, 0.0);
+  // The record (far_input_refinement.cpp) costs about as much per output triangle as the
+  // second run's measuring does per input vertex: it pays on a fine input (bunny_loop2 at
+  // --hausdorff 1e-3, 557 k vertices for 36 k triangles: that run 0.19 -> 0.03 s), not on
+  // camelhead (11 k for 18 k: both runs 2 ms slower).
+  remesh_ops::FarInputRecord far_input;
+  remesh_ops::FarInputRecord* record =
+      s.input_points.size() >= 4 * s.mesh.n_faces() ? &far_input : nullptr;
+  remesh_ops::refine_far_input(s, 0.0, record);
   remesh_ops::clean_low_quality(s);
-  remesh_ops::refine_far_input(s, remesh_ops::kCleanupTarget);
+  remesh_ops::refine_far_input(s, remesh_ops::kCleanupTarget, record);
 
   RemeshResult r;
   s.compact();

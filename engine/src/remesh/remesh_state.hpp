@@ -137,8 +137,17 @@ class RemeshState {
   VertexData make_vertex_data(const Eigen::Vector3d& p, const Eigen::Vector3d& normal,
                               std::uint32_t triangle, std::uint32_t curve,
                               std::uint32_t segment) const;
-  // Compacts the mesh (handles change; properties follow).
-  void compact() { mesh.garbage_collection(); }
+  // Compacts the mesh (handles change; properties follow) when something was deleted since the
+  // last time: a compaction walks every element even when there is nothing to remove (2 ms on
+  // camelhead's output, in 7 of the 12 calls; the far-input rounds only split).
+  void compact() {
+    if (!deleted_since_compact) return;
+    mesh.garbage_collection();
+    deleted_since_compact = false;
+  }
+  // Set by whatever deletes elements (collapse_edge); true at first, for a mesh that arrives
+  // with deleted elements.
+  bool deleted_since_compact = true;
 };
 
 // Visits v's faces as they would be with v moved to q: on_face(f, α) for each face that stays
@@ -183,7 +192,14 @@ inline constexpr double kCleanupTarget = 0.25;
 // With a Hausdorff tolerance, after the loop: splits output edges next to input vertices that
 // lie farther than the tolerance from the output, making no triangle under min_alpha
 // (far_input_refinement.cpp).
-std::size_t refine_far_input(RemeshState& s, double min_alpha);
+// With a record, a run after the recorded one measures only the input vertices whose nearness
+// may have changed since (far_input_refinement.cpp), and each run records its first round.
+struct FarInputRecord {
+  std::vector<std::array<double, 9>> measured;  // the output's triangles then, by corners, sorted
+  std::vector<std::uint32_t> far;               // the input vertices far then
+  bool valid = false;
+};
+std::size_t refine_far_input(RemeshState& s, double min_alpha, FarInputRecord* record = nullptr);
 
 // Where v lands when moved towards `target`: projected onto its curve, or within its tangent
 // plane and then onto the surface, with the vertex data there; false when the result is not
