@@ -69,6 +69,8 @@ class Metric {
   const Eigen::Matrix3d& length_form() const { return t_; }
   // T⁻¹ = M^(1/2): maps a physical vector to metric space (|T⁻¹v| is its metric length).
   Eigen::Matrix3d inverse_length_form() const;
+  // The same from a frame already computed (frame() of this metric gives the same bits).
+  static Eigen::Matrix3d inverse_length_form(const MetricFrame& f);
   // The tensor M = T⁻² = R·diag(1/h²)·Rᵀ (computed from the eigendecomposition of T).
   Eigen::Matrix3d tensor() const;
   // Principal sizes ascending and their directions.

@@ -67,7 +67,10 @@ Metric Metric::from_sizes(const Eigen::Vector3d& h, const Eigen::Matrix3d& r) {
 }
 
 Eigen::Matrix3d Metric::inverse_length_form() const {
-  const MetricFrame f = frame();
+  return inverse_length_form(frame());
+}
+
+Eigen::Matrix3d Metric::inverse_length_form(const MetricFrame& f) {
   const Eigen::Matrix3d inv =
       f.directions * f.sizes.cwiseInverse().asDiagonal() * f.directions.transpose();
   return symmetrized(inv);
