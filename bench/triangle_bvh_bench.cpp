@@ -73,4 +73,26 @@ void BM_TriangleBvhQuery(benchmark::State& state) {
 }
 BENCHMARK(BM_TriangleBvhQuery)->Arg(0)->Arg(1);
 
+// "Is there a triangle within r of each near query?", as the far-input refinement asks of
+// every input vertex (r = 0.03, a hair over the queries' spread: most answer yes). Arg 0:
+// closest_point_within, which finds the closest such triangle; 1: any_within, which stops at
+// the first.
+void BM_TriangleBvhWithin(benchmark::State& state) {
+  const Surface& s = surface();
+  const acsmesh::TriangleBvh bvh(s.points, s.triangles);
+  constexpr double r2 = 0.03 * 0.03;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Eigen::Vector3d& q = s.near[i++ & 4095];
+    if (state.range(0) == 0) {
+      acsmesh::SurfacePoint out;
+      benchmark::DoNotOptimize(bvh.closest_point_within(q, r2, out));
+    } else {
+      benchmark::DoNotOptimize(bvh.any_within(q, r2));
+    }
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_TriangleBvhWithin)->Arg(0)->Arg(1);
+
 }  // namespace

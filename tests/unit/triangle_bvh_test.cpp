@@ -328,6 +328,29 @@ TEST(TriangleBvh, EmptySet) {
   EXPECT_TRUE(bvh.empty());
   SurfacePoint out;
   EXPECT_FALSE(bvh.closest_point_within({0, 0, 0}, 1e300, out));
+  EXPECT_FALSE(bvh.any_within({0, 0, 0}, 1e300));
+}
+
+// any_within answers what closest_point_within would, at radii around each point's own
+// distance (just under, at and just over it, where a differing prune would show) and at
+// random ones.
+TEST(TriangleBvh, AnyWithinAnswersAsClosestPointWithin) {
+  const TriangleSet s = from_soup(testing::icosphere(1.0, 3));
+  const TriangleBvh bvh(s.points, s.triangles);
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(0.0, 2.0);
+  int inside = 0, outside = 0;
+  for (const auto& p : random_queries(s, 500, 19)) {
+    const double d2 = bvh.closest_point(p).squared_distance;
+    for (double r2 : {d2 * (1 - 1e-12), d2, d2 * (1 + 1e-12), u(rng) * d2}) {
+      SurfacePoint out;
+      const bool expected = bvh.closest_point_within(p, r2, out);
+      ASSERT_EQ(bvh.any_within(p, r2), expected) << p.transpose() << " r2 " << r2;
+      (expected ? inside : outside) += 1;
+    }
+  }
+  EXPECT_GT(inside, 400);
+  EXPECT_GT(outside, 800);
 }
 
 }  // namespace

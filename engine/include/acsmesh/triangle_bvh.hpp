@@ -58,6 +58,9 @@ class TriangleBvh {
   // distance the lowest index wins, so the answer does not depend on the order of the search.
   bool closest_point_within(const Eigen::Vector3d& p, double max_squared_distance,
                             SurfacePoint& out) const;
+  // Whether closest_point_within(p, max_squared_distance, ·) would find a point, without
+  // finding the closest: it stops at the first triangle closer than that.
+  bool any_within(const Eigen::Vector3d& p, double max_squared_distance) const;
 
   // True when there is no triangle.
   bool empty() const { return triangles_.empty(); }

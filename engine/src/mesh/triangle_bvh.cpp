@@ -315,4 +315,42 @@ bool TriangleBvh::closest_point_within(const Eigen::Vector3d& p, double max_squa
   return found;
 }
 
+bool TriangleBvh::any_within(const Eigen::Vector3d& p, double max_squared_distance) const {
+  if (nodes_.empty()) return false;
+  // The boxes closest_point_within skips before it has found anything, in the same order.
+  struct Entry {
+    std::uint32_t node;
+    double distance;
+  };
+  Entry stack[128];
+  int top = 0;
+  stack[top++] = {0, box_squared_distance(p, nodes_[0].lo, nodes_[0].hi)};
+  while (top > 0) {
+    const Entry e = stack[--top];
+    if (e.distance >= max_squared_distance) continue;
+    const Node& node = nodes_[e.node];
+    if (node.count > 0) {
+      for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
+        const auto& t = triangles_[leaf_triangles_[i]];
+        if (closest_point_on_triangle(p, points_[t[0]], points_[t[1]], points_[t[2]])
+                .squared_distance < max_squared_distance) {
+          return true;
+        }
+      }
+      continue;
+    }
+    const std::uint32_t left = e.node + 1, right = node.first;
+    const double dl = box_squared_distance(p, nodes_[left].lo, nodes_[left].hi);
+    const double dr = box_squared_distance(p, nodes_[right].lo, nodes_[right].hi);
+    if (dl <= dr) {
+      stack[top++] = {right, dr};
+      stack[top++] = {left, dl};
+    } else {
+      stack[top++] = {left, dl};
+      stack[top++] = {right, dr};
+    }
+  }
+  return false;
+}
+
 }  // namespace acsmesh

@@ -59,11 +59,8 @@ std::vector<FarPoint> far_input_vertices(const RemeshState& s, double tolerance,
       tbb::blocked_range<std::size_t>(0, n, 1024), [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t k = r.begin(); k != r.end(); ++k) {
           const std::uint32_t i = candidates ? (*candidates)[k] : static_cast<std::uint32_t>(k);
-          SurfacePoint sp;
-          // Only points beyond the tolerance matter: search outside it alone.
-          if (bvh.closest_point_within(points[i], tolerance * tolerance, sp)) {
-            continue;
-          }
+          // Only points beyond the tolerance matter: one triangle within it settles the rest.
+          if (bvh.any_within(points[i], tolerance * tolerance)) continue;
           const SurfacePoint far = bvh.closest_point(points[i]);
           hit[k] = FarPoint{std::sqrt(far.squared_distance), i, bvh.source_face(far.triangle)};
         }
@@ -126,10 +123,7 @@ std::vector<std::uint32_t> vertices_to_remeasure(const RemeshState& s, double to
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, input.size(), 4096),
                       [&](const tbb::blocked_range<std::size_t>& r) {
                         for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                          SurfacePoint sp;
-                          if (removed.closest_point_within(input[i], radius * radius, sp)) {
-                            remeasure[i] = 1;
-                          }
+                          if (removed.any_within(input[i], radius * radius)) remeasure[i] = 1;
                         }
                       });
   }
