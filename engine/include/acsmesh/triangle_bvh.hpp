@@ -92,6 +92,11 @@ class TriangleBvh {
   };
   void check_indices() const;
   void build();
+  // Walks the tree from p, nearer child first: a node is skipped when skip(its box's squared
+  // distance) says so, asked when it is popped (a bound tightened meanwhile counts); visit(leaf)
+  // runs on each leaf reached and ends the walk by returning true.
+  template <typename Skip, typename Visit>
+  void walk_nearer_first(const Eigen::Vector3d& p, Skip&& skip, Visit&& visit) const;
 
   // Owned arrays (empty when viewing the caller's); points_ and triangles_ view either.
   std::vector<Eigen::Vector3d> own_points_;

@@ -266,11 +266,8 @@ SurfacePoint TriangleBvh::closest_point(const Eigen::Vector3d& p) const {
   return best;
 }
 
-bool TriangleBvh::closest_point_within(const Eigen::Vector3d& p, double max_squared_distance,
-                                       SurfacePoint& out) const {
-  if (nodes_.empty()) return false;
-  double best = max_squared_distance;
-  bool found = false;
+template <typename Skip, typename Visit>
+void TriangleBvh::walk_nearer_first(const Eigen::Vector3d& p, Skip&& skip, Visit&& visit) const {
   // Depth is at most log2(n) + 1 for median splits; two entries per level.
   struct Entry {
     std::uint32_t node;
@@ -281,29 +278,16 @@ bool TriangleBvh::closest_point_within(const Eigen::Vector3d& p, double max_squa
   stack[top++] = {0, box_squared_distance(p, nodes_[0].lo, nodes_[0].hi)};
   while (top > 0) {
     const Entry e = stack[--top];
-    // A box at the best distance may still hold a tie of lower index; the margin keeps the
-    // box distance's own rounding from cutting such a tie off.
-    if (e.distance > best * (1 + 1e-12) || (e.distance >= best && !found)) continue;
+    if (skip(e.distance)) continue;
     const Node& node = nodes_[e.node];
     if (node.count > 0) {
-      for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
-        const std::uint32_t id = leaf_triangles_[i];
-        const auto& t = triangles_[id];
-        SurfacePoint s = closest_point_on_triangle(p, points_[t[0]], points_[t[1]], points_[t[2]]);
-        if (s.squared_distance < best ||
-            (found && s.squared_distance == best && id < out.triangle)) {
-          best = s.squared_distance;
-          s.triangle = id;
-          out = s;
-          found = true;
-        }
-      }
+      if (visit(node)) return;
       continue;
     }
     const std::uint32_t left = e.node + 1, right = node.first;
     const double dl = box_squared_distance(p, nodes_[left].lo, nodes_[left].hi);
     const double dr = box_squared_distance(p, nodes_[right].lo, nodes_[right].hi);
-    // Nearer child on top of the stack, so it is searched first and tightens `best`.
+    // Nearer child on top of the stack, so it is searched first (and tightens a bound first).
     if (dl <= dr) {
       stack[top++] = {right, dr};
       stack[top++] = {left, dl};
@@ -312,45 +296,57 @@ bool TriangleBvh::closest_point_within(const Eigen::Vector3d& p, double max_squa
       stack[top++] = {right, dr};
     }
   }
+}
+
+bool TriangleBvh::closest_point_within(const Eigen::Vector3d& p, double max_squared_distance,
+                                       SurfacePoint& out) const {
+  if (nodes_.empty()) return false;
+  double best = max_squared_distance;
+  bool found = false;
+  walk_nearer_first(
+      p,
+      [&](double distance) {
+        // A box at the best distance may still hold a tie of lower index; the margin keeps the
+        // box distance's own rounding from cutting such a tie off.
+        return distance > best * (1 + 1e-12) || (distance >= best && !found);
+      },
+      [&](const Node& leaf) {
+        for (std::uint32_t i = leaf.first; i < leaf.first + leaf.count; ++i) {
+          const std::uint32_t id = leaf_triangles_[i];
+          const auto& t = triangles_[id];
+          SurfacePoint s =
+              closest_point_on_triangle(p, points_[t[0]], points_[t[1]], points_[t[2]]);
+          if (s.squared_distance < best ||
+              (found && s.squared_distance == best && id < out.triangle)) {
+            best = s.squared_distance;
+            s.triangle = id;
+            out = s;
+            found = true;
+          }
+        }
+        return false;
+      });
   return found;
 }
 
 bool TriangleBvh::any_within(const Eigen::Vector3d& p, double max_squared_distance) const {
   if (nodes_.empty()) return false;
   // The boxes closest_point_within skips before it has found anything, in the same order.
-  struct Entry {
-    std::uint32_t node;
-    double distance;
-  };
-  Entry stack[128];
-  int top = 0;
-  stack[top++] = {0, box_squared_distance(p, nodes_[0].lo, nodes_[0].hi)};
-  while (top > 0) {
-    const Entry e = stack[--top];
-    if (e.distance >= max_squared_distance) continue;
-    const Node& node = nodes_[e.node];
-    if (node.count > 0) {
-      for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
-        const auto& t = triangles_[leaf_triangles_[i]];
-        if (closest_point_on_triangle(p, points_[t[0]], points_[t[1]], points_[t[2]])
-                .squared_distance < max_squared_distance) {
-          return true;
+  bool found = false;
+  walk_nearer_first(
+      p, [&](double distance) { return distance >= max_squared_distance; },
+      [&](const Node& leaf) {
+        for (std::uint32_t i = leaf.first; i < leaf.first + leaf.count; ++i) {
+          const auto& t = triangles_[leaf_triangles_[i]];
+          if (closest_point_on_triangle(p, points_[t[0]], points_[t[1]], points_[t[2]])
+                  .squared_distance < max_squared_distance) {
+            found = true;
+            return true;
+          }
         }
-      }
-      continue;
-    }
-    const std::uint32_t left = e.node + 1, right = node.first;
-    const double dl = box_squared_distance(p, nodes_[left].lo, nodes_[left].hi);
-    const double dr = box_squared_distance(p, nodes_[right].lo, nodes_[right].hi);
-    if (dl <= dr) {
-      stack[top++] = {right, dr};
-      stack[top++] = {left, dl};
-    } else {
-      stack[top++] = {left, dl};
-      stack[top++] = {right, dr};
-    }
-  }
-  return false;
+        return false;
+      });
+  return found;
 }
 
 }  // namespace acsmesh
