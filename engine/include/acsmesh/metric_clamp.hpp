@@ -14,5 +14,13 @@ Metric clamp_anisotropy(const Metric& m, double gamma_a);
 // Clamps every principal size to [h_min, h_max] (0 < h_min <= h_max, finite), as MMG does after
 // intersection; std::invalid_argument otherwise.
 Metric clamp_sizes(const Metric& m, double h_min, double h_max);
+// The same for a metric whose frame is already known (f = m.frame()): no second
+// eigendecomposition, the same bits.
+Metric clamp_sizes(const Metric& m, const MetricFrame& f, double h_min, double h_max);
+// Whether sizes of frame f lie within [h_min, h_max], so that clamp_sizes returns the metric as
+// it is.
+inline bool sizes_within(const MetricFrame& f, double h_min, double h_max) {
+  return f.sizes(0) >= h_min && f.sizes(2) <= h_max;
+}
 
 }  // namespace acsmesh

@@ -26,7 +26,7 @@ const char* to_string(FitRejection reason);
 // A quadric height field over a frame: z = c·(1, x, y, xy, xx, yy) in coordinates centred at
 // the origin, along (e1, e2, n) with e1 = e2 × n, and divided by the scale. The frame and
 // coefficients are stored as Real and evaluated in double: float keeps the reference's patches
-// small (one per group of input polygons, 0.49 M on bunny_loop2), rounding them by ~1e-7 of a
+// small (one per group of input polygons, 247 k on bunny_loop2), rounding them by ~1e-7 of a
 // patch's size. The origin and scale stay double, so meshes far from the origin keep their
 // precision.
 template <typename Real>

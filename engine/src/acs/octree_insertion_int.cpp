@@ -74,16 +74,14 @@ constexpr double kSurelyInside = 0.98 * (1.0 - 1e-6) * (1.0 - 1e-6);
 }  // namespace
 
 PreparedSource prepare_source_int(const OctreeData& d, const MetricSource& s) {
-  // One eigendecomposition where clamping and then inverting took two, for a source within
-  // [h_min, h_max] (clamp_sizes returns it as it is, and its T⁻¹ comes from this same frame:
-  // the same bits); a clamped one is rebuilt and decomposed again, as clamp_sizes would.
+  // One eigendecomposition gives the clamp and, for a source within [h_min, h_max] (returned as
+  // it is), T⁻¹ too, the same bits as inverse_length_form(); a clamped source is rebuilt, so its
+  // T⁻¹ needs a second.
   const MetricFrame f = s.metric.frame();
   const double h_min = d.params.h_min, h_max = d.params.h_max;
-  if (f.sizes(0) >= h_min && f.sizes(2) <= h_max) {
-    return PreparedSource{s.metric, Metric::inverse_length_form(f), d.to_lattice(s.position)};
-  }
-  PreparedSource p{clamped_source_metric(d, s), {}, d.to_lattice(s.position)};
-  p.tinv = p.metric.inverse_length_form();
+  PreparedSource p{clamp_sizes(s.metric, f, h_min, h_max), {}, d.to_lattice(s.position)};
+  p.tinv = sizes_within(f, h_min, h_max) ? Metric::inverse_length_form(f)
+                                         : p.metric.inverse_length_form();
   return p;
 }
 

@@ -16,11 +16,14 @@ Metric clamp_anisotropy(const Metric& m, double gamma_a) {
 }
 
 Metric clamp_sizes(const Metric& m, double h_min, double h_max) {
+  return clamp_sizes(m, m.frame(), h_min, h_max);
+}
+
+Metric clamp_sizes(const Metric& m, const MetricFrame& f, double h_min, double h_max) {
   if (!(h_min > 0.0) || !(h_min <= h_max) || !std::isfinite(h_max)) {
     throw std::invalid_argument("clamp_sizes: need 0 < h_min <= h_max, finite");
   }
-  const MetricFrame f = m.frame();
-  if (f.sizes(0) >= h_min && f.sizes(2) <= h_max) return m;
+  if (sizes_within(f, h_min, h_max)) return m;
   return Metric::from_sizes(f.sizes.cwiseMax(h_min).cwiseMin(h_max), f.directions);
 }
 

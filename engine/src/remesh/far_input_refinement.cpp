@@ -75,10 +75,7 @@ std::vector<FarPoint> far_input_vertices(const RemeshState& s, double tolerance,
   return far;
 }
 
-// A triangle by its corners, in a fixed order: the same triangle whatever its handle, its
-// corners' order or the mesh's compactions.
-using TriangleKey = std::array<double, 9>;
-
+// The output's triangles as keys, sorted.
 std::vector<TriangleKey> triangle_keys(const TriMesh& m) {
   std::vector<TriangleKey> keys;
   keys.reserve(m.n_faces());

@@ -18,8 +18,8 @@ class TriangleBvh;
 
 namespace remesh_ops {
 
-// One per group of input polygons (0.49 M on bunny_loop2), so kept small: 88 bytes, 152 with
-// the fit's doubles (31 MB more on bunny_loop2, alive through the remesh's memory peak).
+// One per group of input polygons (247 k on bunny_loop2), so kept small: 88 bytes, 152 with
+// the fit's doubles (16 MB more on bunny_loop2, alive through the remesh's memory peak).
 struct Patch {
   QuadricGraph<float> surface;  // meaningful when fitted
   float tolerance = 0.0f;       // model units: max distance of the quadric from the input

@@ -194,9 +194,12 @@ inline constexpr double kCleanupTarget = 0.25;
 // (far_input_refinement.cpp).
 // With a record, a run after the recorded one measures only the input vertices whose nearness
 // may have changed since (far_input_refinement.cpp), and each run records its first round.
+// A triangle by its corners' coordinates, corners in lexicographic order: the same triangle
+// whatever its handle, its corners' order or the mesh's compactions.
+using TriangleKey = std::array<double, 9>;
 struct FarInputRecord {
-  std::vector<std::array<double, 9>> measured;  // the output's triangles then, by corners, sorted
-  std::vector<std::uint32_t> far;               // the input vertices far then
+  std::vector<TriangleKey> measured;  // the output's triangles then, sorted
+  std::vector<std::uint32_t> far;     // the input vertices far then
   bool valid = false;
 };
 std::size_t refine_far_input(RemeshState& s, double min_alpha, FarInputRecord* record = nullptr);
