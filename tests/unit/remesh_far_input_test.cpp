@@ -1,7 +1,8 @@
 // Far-input refinement: with a Hausdorff tolerance, input vertices the loop's output passes
 // farther than the tolerance (a bump on a plate that the collapses flatten) are brought
-// back within it by splitting the output edges beside them, and a spike narrower than any
-// reference patch by a split at its tip.
+// back within it by splitting the output edges beside them, a spike narrower than any
+// reference patch by a split at its tip, and a groove the output spans by splits whose chords
+// are no farther from the input than the face they replace.
 
 #include <gtest/gtest.h>
 
@@ -32,6 +33,18 @@ PolygonSoup plate_with_a_spike(double height) {
   PolygonSoup soup = testing::flat_grid_plate(n, 1.0 / n);
   for (auto& p : soup.points) {
     if (std::abs(p.x() - 17.0 / n) < 1e-9 && std::abs(p.y() - 23.0 / n) < 1e-9) p.z() = height;
+  }
+  return soup;
+}
+
+// The same plate, flat, with a smooth groove along y at x = 0.515, `depth` deep and about
+// 0.03 wide.
+PolygonSoup plate_with_a_groove(double depth) {
+  constexpr int n = 40;
+  PolygonSoup soup = testing::flat_grid_plate(n, 1.0 / n);
+  for (auto& p : soup.points) {
+    const double u = (p.x() - 0.515) / 0.03;
+    p.z() = -depth * std::exp(-u * u);
   }
   return soup;
 }
@@ -69,6 +82,14 @@ TEST(RemeshFarInput, ABumpBetweenOutputVerticesIsBroughtWithinTheTolerance) {
 // itself.
 TEST(RemeshFarInput, ASpikeNarrowerThanThePatchesIsReachedAtItsTip) {
   expect_plate_within_the_tolerance(plate_with_a_spike(0.02));
+}
+
+// The output spans the groove: every split towards its bottom makes a chord to an opposite
+// corner that stays beyond the tolerance (with the loop's guard alone the bottom stayed 4.3e-3
+// from the output). The refinement takes such a chord when it is no farther from the input
+// than the face it replaces.
+TEST(RemeshFarInput, AGrooveTheOutputSpansIsReached) {
+  expect_plate_within_the_tolerance(plate_with_a_groove(0.005));
 }
 
 // The second run after a record measures only the input vertices whose nearness may have gone

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "acsmesh/triangle_bvh.hpp"
+#include "remesh/remesh_state.hpp"
 #include "remesh_test_support.hpp"
 
 namespace acsmesh {
@@ -50,22 +51,44 @@ double dense_distance_to_input(const TriMesh& out, const ReferenceGeometry& ref)
   return worst;
 }
 
-// The guard checks each new chord at its midpoint and quarter points, so every output edge
-// holds them within the tolerance; with the midpoint alone, edges here end with a quarter point
-// beyond it. For a chord whose distance profile is a single tent from end to end (one crease
-// across it) that keeps the peak within 4/3 of the tolerance. A chord running along the
-// zig-zag rises only from somewhere along it and may peak a little farther: 1.44 × the
-// tolerance, at 0.81 of an edge, once feature curves were thinned; the midpoint alone gave 1.40
-// then and 1.42 before.
+// The guard checks each new chord at its midpoint and quarter points, so every edge the loop's
+// operators and the cleanup leave holds them within the tolerance; with the midpoint alone,
+// edges here end with a quarter point beyond it. For a chord whose distance profile is a single
+// tent from end to end (one crease across it) that keeps the peak within 4/3 of the tolerance.
+// A chord running along the zig-zag rises only from somewhere along it and may peak a little
+// farther: 1.44 × the tolerance, at 0.81 of an edge, once feature curves were thinned; the
+// midpoint alone gave 1.40 then and 1.42 before. The far-input refinement is left out here: it
+// may keep a chord beyond the tolerance where the face it splits was farther already
+// (remesh_far_input_test.cpp); the whole remesh is held to the dense bound below.
 TEST(RemeshHausdorffGuard, AChordAcrossAGentleCreaseStaysNearTheInputAlongItsLength) {
   const double tolerance = 0.004;
   auto p = testing::uniform_pipeline(plate_with_a_gentle_zigzag_crease(), 0.3);
   RemeshParameters params;
   params.hausdorff_tolerance = tolerance;
-  const RemeshResult r = testing::run_remesh(p, params);
+  remesh_ops::RemeshState s(p.triangles.mesh, *p.reference, *p.cs, params);
+  remesh_ops::initialise_from_start(s, p.triangles);
+  for (int pass = 0; pass < params.max_passes; ++pass) {
+    remesh_ops::split_long_edges(s);
+    remesh_ops::collapse_short_edges(s);
+    remesh_ops::smooth_vertices(s);
+    remesh_ops::flip_edges(s);
+    s.compact();
+  }
+  remesh_ops::clean_low_quality(s);
+  s.compact();
   // The plate was coarsened across the crease, not left as it came.
+  EXPECT_LT(s.mesh.n_faces(), 1600u);
+  EXPECT_LE(testing::max_guard_point_distance(s.mesh, *p.reference), tolerance * (1 + 1e-9));
+  EXPECT_LE(dense_distance_to_input(s.mesh, *p.reference), 1.5 * tolerance);
+}
+
+TEST(RemeshHausdorffGuard, TheWholeRemeshAcrossAGentleCreaseStaysNearTheInput) {
+  const double tolerance = 0.004;
+  auto p = testing::uniform_pipeline(plate_with_a_gentle_zigzag_crease(), 0.3);
+  RemeshParameters params;
+  params.hausdorff_tolerance = tolerance;
+  const RemeshResult r = testing::run_remesh(p, params);
   EXPECT_LT(r.mesh.n_faces(), 1600u);
-  EXPECT_LE(testing::max_guard_point_distance(r.mesh, *p.reference), tolerance * (1 + 1e-9));
   EXPECT_LE(dense_distance_to_input(r.mesh, *p.reference), 1.5 * tolerance);
   EXPECT_EQ(testing::boundary_loops(r.mesh), 1);
   EXPECT_GT(testing::min_alpha(r.mesh, *p.cs, *p.reference), 0.0);

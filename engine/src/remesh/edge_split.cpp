@@ -39,15 +39,22 @@ bool place_split_vertex(const RemeshState& s, OpenMesh::EdgeHandle e, Eigen::Vec
 }
 
 bool split_keeps_validity(const RemeshState& s, OpenMesh::EdgeHandle e, const Eigen::Vector3d& q,
-                          const VertexData& dq, double* worst_alpha) {
+                          const VertexData& dq, double* worst_alpha, SplitChordGuard guard) {
   const TriMesh& m = s.mesh;
   if (worst_alpha) *worst_alpha = 2.0;
+  const auto h0 = m.halfedge_handle(e, 0);
+  // q replaces the edge's midpoint: each new chord q-x replaces the surface's chord mid-x.
+  const Eigen::Vector3d mid =
+      0.5 * (s.pos(m.from_vertex_handle(h0)) + s.pos(m.to_vertex_handle(h0)));
+  auto chord_ok = [&](const Eigen::Vector3d& x) {
+    return s.chord_near_input(q, x, dq.triangle) ||
+           (guard == SplitChordGuard::kNoFartherThanReplaced &&
+            s.chord_no_farther_than_replaced(q, mid, x, dq.triangle));
+  };
   // The triangles the split makes must stay valid against the reference and near the input:
   // q lies on the surface, off the edge, so the two halves are new chords too.
-  const auto h0 = m.halfedge_handle(e, 0);
-  bool ok = s.near_input(q, dq.triangle) &&
-            s.chord_near_input(q, s.pos(m.from_vertex_handle(h0)), dq.triangle) &&
-            s.chord_near_input(q, s.pos(m.to_vertex_handle(h0)), dq.triangle);
+  bool ok = s.near_input(q, dq.triangle) && chord_ok(s.pos(m.from_vertex_handle(h0))) &&
+            chord_ok(s.pos(m.to_vertex_handle(h0)));
   for (int side = 0; side < 2 && ok; ++side) {
     const auto h = m.halfedge_handle(e, side);
     if (m.is_boundary(h)) continue;
@@ -55,8 +62,7 @@ bool split_keeps_validity(const RemeshState& s, OpenMesh::EdgeHandle e, const Ei
     const auto c = m.to_vertex_handle(m.next_halfedge_handle(h));
     double qa, qb;
     ok = s.triangle_ok(s.pos(a), q, s.pos(c), s.vd(a), dq, s.vd(c), qa) &&
-         s.triangle_ok(q, s.pos(b), s.pos(c), dq, s.vd(b), s.vd(c), qb) &&
-         s.chord_near_input(q, s.pos(c), dq.triangle);
+         s.triangle_ok(q, s.pos(b), s.pos(c), dq, s.vd(b), s.vd(c), qb) && chord_ok(s.pos(c));
     if (ok && worst_alpha) *worst_alpha = std::min({*worst_alpha, qa, qb});
     // A split may not create a sliver worse than both the floor and the face it splits.
     if (ok && std::min(qa, qb) < s.p.min_quality) {

@@ -223,7 +223,10 @@ std::size_t refine_far_input(RemeshState& s, double min_alpha, FarInputRecord* r
           double worst = 0.0;
           const bool placed = at_input_vertex ? place_at_input_vertex(s, e, p, q, dq)
                                               : place_split_vertex(s, e, q, dq);
-          return placed && split_keeps_validity(s, e, q, dq, &worst) && worst >= min_alpha;
+          return placed &&
+                 split_keeps_validity(s, e, q, dq, &worst,
+                                      SplitChordGuard::kNoFartherThanReplaced) &&
+                 worst >= min_alpha;
         };
         Eigen::Vector3d q;
         VertexData dq;

@@ -200,6 +200,23 @@ bool RemeshState::chord_near_input(const Eigen::Vector3d& a, const Eigen::Vector
   return true;
 }
 
+bool RemeshState::chord_no_farther_than_replaced(const Eigen::Vector3d& q, const Eigen::Vector3d& r,
+                                                 const Eigen::Vector3d& x,
+                                                 std::uint32_t hint) const {
+  const double tol = p.hausdorff_tolerance;
+  if (!(tol > 0)) return true;
+  for (double t : kChordGuardFractions) {
+    const Eigen::Vector3d now = q + t * (x - q);
+    const Eigen::Vector3d before = r + t * (x - r);
+    // The new point's distance from a local search (never below the true one), the replaced
+    // point's from the global one (exact), so the test errs towards refusing.
+    const double d_now = (ref.closest_on_input(now, hint).point - now).norm();
+    const double d_before = (ref.closest_on_input(before).point - before).norm();
+    if (!(d_now <= std::max(tol, d_before))) return false;
+  }
+  return true;
+}
+
 VertexData RemeshState::make_vertex_data(const Eigen::Vector3d& q, const Eigen::Vector3d& normal,
                                          std::uint32_t triangle, std::uint32_t curve,
                                          std::uint32_t segment) const {

@@ -133,6 +133,11 @@ class RemeshState {
   bool chord_near_input(const Eigen::Vector3d& a, const Eigen::Vector3d& b, std::uint32_t hint,
                         const std::array<double, 3>* known, double a_moved,
                         std::array<double, 3>& bounds) const;
+  // Whether chord q-x, replacing chord r-x of the surface (r: the point q was placed for), is
+  // at each guard point within the tolerance or no farther from the input than r-x's point
+  // (exact distances, for the few refinement splits that fail chord_near_input).
+  bool chord_no_farther_than_replaced(const Eigen::Vector3d& q, const Eigen::Vector3d& r,
+                                      const Eigen::Vector3d& x, std::uint32_t hint) const;
   // Vertex data for a point placed on the reference (metric looked up at the point).
   VertexData make_vertex_data(const Eigen::Vector3d& p, const Eigen::Vector3d& normal,
                               std::uint32_t triangle, std::uint32_t curve,
@@ -214,12 +219,19 @@ bool place_moved_vertex(const RemeshState& s, OpenMesh::VertexHandle v,
 // Places the new vertex of edge e: on the edge's curve for a feature edge, else on the surface.
 bool place_split_vertex(const RemeshState& s, OpenMesh::EdgeHandle e, Eigen::Vector3d& q,
                         VertexData& d);
+// How a split's new chords (both halves of the edge and those to the opposite vertices) are
+// guarded. The loop keeps them within the tolerance. The far-input refinement also takes a
+// chord no farther from the input than the part of the face it replaces: where the output
+// spans a ridge or a groove of the input, every chord from the new vertex to an opposite
+// corner can stay beyond the tolerance, and the strict guard then left the input there far.
+enum class SplitChordGuard { kWithinTolerance, kNoFartherThanReplaced };
 // Whether splitting e at q keeps the triangles it makes valid against the reference, near the
-// input (q, both halves of e and the chords to the opposite vertices) and no sliver worse than both
-// the quality floor and the face they split; the worst α of those triangles goes to worst_alpha
+// input (q itself, and the new chords as `guard` says) and no sliver worse than both the
+// quality floor and the face they split; the worst α of those triangles goes to worst_alpha
 // when given.
 bool split_keeps_validity(const RemeshState& s, OpenMesh::EdgeHandle e, const Eigen::Vector3d& q,
-                          const VertexData& dq, double* worst_alpha = nullptr);
+                          const VertexData& dq, double* worst_alpha = nullptr,
+                          SplitChordGuard guard = SplitChordGuard::kWithinTolerance);
 // Splits e at q, the two halves keeping e's feature data.
 void split_edge(RemeshState& s, OpenMesh::EdgeHandle e, const Eigen::Vector3d& q,
                 const VertexData& dq);
