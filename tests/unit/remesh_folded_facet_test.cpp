@@ -67,7 +67,7 @@ TEST(RemeshFoldedFacet, OnlyTheCleanupAcceptsATriangleOverAFoldThatFollowsTheSur
   // Facing down over an upward facet whose surroundings face up too: still refused, even
   // with corner normals that agree with it (the input facet test alone decides).
   remesh_ops::VertexData down = beside;
-  down.normal = -Eigen::Vector3d::UnitZ();
+  down.set_normal(-Eigen::Vector3d::UnitZ());
   EXPECT_FALSE(s.triangle_ok(a, c, b, down, down, down, quality));
 }
 

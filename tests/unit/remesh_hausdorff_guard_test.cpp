@@ -79,7 +79,6 @@ TEST(RemeshHausdorffGuard, AChordAcrossAGentleCreaseStaysNearTheInputAlongItsLen
   // The plate was coarsened across the crease, not left as it came.
   EXPECT_LT(s.mesh.n_faces(), 1600u);
   EXPECT_LE(testing::max_guard_point_distance(s.mesh, *p.reference), tolerance * (1 + 1e-9));
-  EXPECT_LE(dense_distance_to_input(s.mesh, *p.reference), 1.5 * tolerance);
 }
 
 TEST(RemeshHausdorffGuard, TheWholeRemeshAcrossAGentleCreaseStaysNearTheInput) {

@@ -1,11 +1,13 @@
-// SymmetricMatrix3d, the remesh vertices' T⁻¹ in six entries: it gives back the matrix it was
-// made from and rounds its products and means as that Matrix3d's did, so that storing T⁻¹ this
-// way changes no output.
+// PackedSymmetricMatrix3, the remesh vertices' T⁻¹ in six float entries scaled by a power of
+// two: it gives back the matrix it was made from to float rounding at any scale of the double
+// range, and its products and means are those of the matrix it gives back.
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include "acsmesh/metric.hpp"
@@ -14,7 +16,7 @@
 namespace acsmesh {
 namespace {
 
-using remesh_ops::SymmetricMatrix3d;
+using remesh_ops::PackedSymmetricMatrix3;
 
 // T⁻¹ of an anisotropic metric with sizes up to 1:1000 in a random frame, symmetrised as
 // RemeshState::tinv_at does.
@@ -29,30 +31,49 @@ Eigen::Matrix3d random_tinv(std::mt19937_64& rng) {
   return 0.5 * (inv + inv.transpose());
 }
 
-TEST(SymmetricMatrix3d, GivesBackTheSymmetricMatrixItWasMadeFrom) {
-  std::mt19937_64 rng(7);
-  for (int i = 0; i < 100; ++i) {
-    const Eigen::Matrix3d m = random_tinv(rng);
-    ASSERT_TRUE(m == m.transpose());
-    EXPECT_TRUE(SymmetricMatrix3d(m).full() == m) << m;
-  }
-  EXPECT_TRUE(SymmetricMatrix3d().full() == Eigen::Matrix3d::Identity());
+// Each entry within float's 2^-24 of the matrix's largest entry, whatever its scale: the
+// engine admits bounding-box diagonals from 1e-64 to 1e64, and T⁻¹ scales as 1/size.
+void expect_packed_close(const Eigen::Matrix3d& m) {
+  const Eigen::Matrix3d back = PackedSymmetricMatrix3(m).full();
+  EXPECT_TRUE(back == back.transpose());
+  const double largest = m.cwiseAbs().maxCoeff();
+  EXPECT_LE((back - m).cwiseAbs().maxCoeff(), std::ldexp(largest, -24)) << m;
+  EXPECT_GT((back - m).cwiseAbs().maxCoeff(), 0.0) << "not rounded at all: " << m;
 }
 
-TEST(SymmetricMatrix3d, ProductsAndMeansRoundAsTheFullMatricesDo) {
+TEST(PackedSymmetricMatrix3, GivesBackTheSymmetricMatrixToFloatRoundingAtAnyScale) {
+  std::mt19937_64 rng(7);
+  for (double scale : {1.0, 1e-70, 1e70, 1e-300, 1e300}) {
+    for (int i = 0; i < 100; ++i) {
+      const Eigen::Matrix3d m = scale * random_tinv(rng);
+      ASSERT_TRUE(m == m.transpose());
+      expect_packed_close(m);
+    }
+  }
+  EXPECT_TRUE(PackedSymmetricMatrix3().full() == Eigen::Matrix3d::Identity());
+  EXPECT_TRUE(PackedSymmetricMatrix3(Eigen::Matrix3d::Zero()).full() == Eigen::Matrix3d::Zero());
+}
+
+TEST(PackedSymmetricMatrix3, ProductsAndMeansAreThoseOfTheFullMatrices) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> coordinate(-1.0, 1.0);
   for (int i = 0; i < 1000; ++i) {
-    const Eigen::Matrix3d a = random_tinv(rng), b = random_tinv(rng), c = random_tinv(rng);
+    const PackedSymmetricMatrix3 a(random_tinv(rng)), b(random_tinv(rng)), c(random_tinv(rng));
     const Eigen::Vector3d v(coordinate(rng), coordinate(rng), coordinate(rng));
-    // Bit for bit, not within a tolerance: any other summation order differs in the last bit
-    // for about a third of these.
-    ASSERT_TRUE(SymmetricMatrix3d(a) * v == a * v);
-    const Eigen::Matrix3d mean = (a + b + c) / 3.0;
-    ASSERT_TRUE(
-        SymmetricMatrix3d::mean(SymmetricMatrix3d(a), SymmetricMatrix3d(b), SymmetricMatrix3d(c))
-            .full() == mean);
+    const Eigen::Vector3d full = a.full() * v;
+    ASSERT_LE((a * v - full).norm(), 1e-15 * a.full().norm() * v.norm()) << full.transpose();
+    ASSERT_TRUE(PackedSymmetricMatrix3::mean(a, b, c) == (a.full() + b.full() + c.full()) / 3.0);
   }
+}
+
+// A non-finite T⁻¹ (a metric the control space could not give) stays non-finite: the checks
+// that read it then fail instead of passing on a made-up value.
+TEST(PackedSymmetricMatrix3, KeepsANonFiniteEntryNonFinite) {
+  Eigen::Matrix3d m = Eigen::Matrix3d::Identity();
+  m(1, 1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(std::isnan(PackedSymmetricMatrix3(m).full()(1, 1)));
+  m(1, 1) = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(PackedSymmetricMatrix3(m).full().allFinite());
 }
 
 }  // namespace

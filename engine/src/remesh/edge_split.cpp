@@ -26,8 +26,8 @@ bool place_split_vertex(const RemeshState& s, OpenMesh::EdgeHandle e, Eigen::Vec
                                                    : kNoSegment;
     const CurveProjection c = s.ref.project_to_curve(curve, mid, hint);
     q = c.point;
-    Eigen::Vector3d n = da.normal + db.normal;
-    n = n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : da.normal;
+    Eigen::Vector3d n = da.unit_normal() + db.unit_normal();
+    n = n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : da.unit_normal();
     d = s.make_vertex_data(q, n, c.triangle != kNoTriangle ? c.triangle : da.triangle, curve,
                            c.segment);
   } else {

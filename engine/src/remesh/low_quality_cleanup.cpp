@@ -228,7 +228,7 @@ std::vector<Eigen::Vector3d> move_targets(const RemeshState& s, FH f, VH v) {
   const Eigen::Vector3d a = s.pos(m.from_vertex_handle(opposite));
   const Eigen::Vector3d b = s.pos(m.to_vertex_handle(opposite));
   const Eigen::Vector3d mid = 0.5 * (a + b);
-  Eigen::Vector3d side = d.normal.cross(b - a);  // in the tangent plane, away from a-b
+  Eigen::Vector3d side = d.unit_normal().cross(b - a);  // in the tangent plane, away from a-b
   if (side.dot(s.pos(v) - mid) < 0) side = -side;
   if (side.norm() > 0)
     targets.push_back(mid + std::sqrt(3.0) / 2 * side.normalized() * (b - a).norm());

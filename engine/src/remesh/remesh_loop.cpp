@@ -169,32 +169,30 @@ void remesh_ops::initialise_from_start(remesh_ops::RemeshState& s, const Triangu
   // A feature vertex the curves do not know (should not happen) is held fixed, after its
   // normal is found as for the vertex it was.
   std::vector<char> held(m.n_vertices(), 0);
-  tbb::parallel_for(tbb::blocked_range<int>(0, static_cast<int>(m.n_vertices()), kInitGrain),
-                    [&](const tbb::blocked_range<int>& r) {
-                      for (int i = r.begin(); i != r.end(); ++i) {
-                        const OpenMesh::VertexHandle v(i);
-                        remesh_ops::VertexData& d = s.vd(v);
-                        const Eigen::Vector3d p = s.pos(v);
-                        d.tinv = s.tinv_at(p);
-                        Eigen::Vector3d n = Eigen::Vector3d::Zero();
-                        for (auto f : m.vf_range(v)) {
-                          auto it = m.cfv_iter(f);
-                          const Eigen::Vector3d a = s.pos(*it), b = s.pos(*++it), c = s.pos(*++it);
-                          n += (b - a).cross(c - a);
-                          if (d.triangle == kNoTriangle)
-                            d.triangle = static_cast<std::uint32_t>(f.idx());
-                        }
-                        d.normal = n.norm() > 0 ? Eigen::Vector3d(n.normalized())
-                                                : Eigen::Vector3d::UnitZ();
-                        d.corner = (start.vertex_flags[i] & kVertexCorner) != 0;
-                        d.curve = d.corner ? kNoCurve : s.ref.curve_of_input_vertex(v);
-                        if (d.curve != kNoCurve)
-                          d.segment = s.ref.project_to_curve(d.curve, p).segment;
-                        bool on_feature = false;
-                        for (auto e : m.ve_range(v)) on_feature |= s.ed(e).flags != 0;
-                        held[i] = on_feature && d.curve == kNoCurve;
-                      }
-                    });
+  tbb::parallel_for(
+      tbb::blocked_range<int>(0, static_cast<int>(m.n_vertices()), kInitGrain),
+      [&](const tbb::blocked_range<int>& r) {
+        for (int i = r.begin(); i != r.end(); ++i) {
+          const OpenMesh::VertexHandle v(i);
+          remesh_ops::VertexData& d = s.vd(v);
+          const Eigen::Vector3d p = s.pos(v);
+          d.tinv = s.tinv_at(p);
+          Eigen::Vector3d n = Eigen::Vector3d::Zero();
+          for (auto f : m.vf_range(v)) {
+            auto it = m.cfv_iter(f);
+            const Eigen::Vector3d a = s.pos(*it), b = s.pos(*++it), c = s.pos(*++it);
+            n += (b - a).cross(c - a);
+            if (d.triangle == kNoTriangle) d.triangle = static_cast<std::uint32_t>(f.idx());
+          }
+          d.set_normal(n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::UnitZ());
+          d.corner = (start.vertex_flags[i] & kVertexCorner) != 0;
+          d.curve = d.corner ? kNoCurve : s.ref.curve_of_input_vertex(v);
+          if (d.curve != kNoCurve) d.segment = s.ref.project_to_curve(d.curve, p).segment;
+          bool on_feature = false;
+          for (auto e : m.ve_range(v)) on_feature |= s.ed(e).flags != 0;
+          held[i] = on_feature && d.curve == kNoCurve;
+        }
+      });
   // Crease and corner vertices: the sectors' normals, not the mean (feature_vertex_normal).
   // Its searches share scratch, so in turn; they are few.
   std::vector<int> mark(m.n_faces(), -1);
@@ -204,7 +202,7 @@ void remesh_ops::initialise_from_start(remesh_ops::RemeshState& s, const Triangu
     remesh_ops::VertexData& d = s.vd(v);
     if (d.corner || d.curve != kNoCurve) {
       Eigen::Vector3d fn;
-      if (feature_vertex_normal(s, v, next_key, mark, queue, fn)) d.normal = fn;
+      if (feature_vertex_normal(s, v, next_key, mark, queue, fn)) d.set_normal(fn);
     }
     if (held[v.idx()]) d.corner = true;
   }

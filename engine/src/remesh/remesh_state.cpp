@@ -37,14 +37,14 @@ RemeshState::RemeshState(TriMesh& m, const ReferenceGeometry& reference,
   give_new_property_room(mesh, edata);
 }
 
-SymmetricMatrix3d RemeshState::tinv_at(const Eigen::Vector3d& q) const {
+PackedSymmetricMatrix3 RemeshState::tinv_at(const Eigen::Vector3d& q) const {
   // The closed-form 3×3 inverse of the SPD T is several times cheaper than
   // Metric::inverse_length_form's eigendecomposition and agrees with it to rounding for the
   // anisotropies a metric has; the eigendecomposition stays as the fallback.
   const Metric metric = cs.metric_at(q);
   const Eigen::Matrix3d& t = metric.length_form();
   const auto symmetric_part = [](const Eigen::Matrix3d& m) {
-    return SymmetricMatrix3d(0.5 * (m + m.transpose()));
+    return PackedSymmetricMatrix3(0.5 * (m + m.transpose()));
   };
   const double det = t.determinant();
   if (det > 0 && std::isfinite(det)) {
@@ -61,7 +61,7 @@ double RemeshState::edge_length(OpenMesh::EdgeHandle e) const {
 }
 
 double RemeshState::alpha(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                          const Eigen::Vector3d& c, const SymmetricMatrix3d& tmean,
+                          const Eigen::Vector3d& c, const Eigen::Matrix3d& tmean,
                           const Eigen::Vector3d& ref_normal) {
   const Eigen::Vector3d ma = tmean * a, mb = tmean * b, mc = tmean * c;
   const Eigen::Vector3d cross = (mb - ma).cross(mc - ma);
@@ -82,7 +82,7 @@ bool RemeshState::triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b
       std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
   const double area2 = n.norm();
   if (!(area2 > 1e-12 * len2) || !(len2 > 0)) return false;
-  Eigen::Vector3d rn = da.normal + db.normal + dc.normal;
+  Eigen::Vector3d rn = da.unit_normal() + db.unit_normal() + dc.unit_normal();
   if (!(rn.norm() > 0)) return false;
   rn.normalize();
   if (n.dot(rn) < cos_max_normal_angle * area2) return false;
@@ -94,7 +94,7 @@ bool RemeshState::triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b
   // triangle from the front, as in the quality report's inversion count. (Feature vertices sit
   // on several facets, their hint is just one of them.)
   for (const VertexData* d : {&da, &db, &dc}) {
-    if (n.dot(d->normal) <= 0) return false;
+    if (n.dot(d->unit_normal()) <= 0) return false;
     const bool free_vertex = !d->corner && d->curve == kNoCurve;
     if (free_vertex && d->triangle < input_triangles.triangle_count() &&
         dot_input_facet(n, d->triangle) <= 0 &&
@@ -113,7 +113,8 @@ bool RemeshState::triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b
   const bool at_feature = da.corner || da.curve != kNoCurve || db.corner || db.curve != kNoCurve ||
                           dc.corner || dc.curve != kNoCurve;
   bool tilted = false;
-  for (const VertexData* d : {&da, &db, &dc}) tilted |= n.dot(d->normal) < kTiltedCos * area2;
+  for (const VertexData* d : {&da, &db, &dc})
+    tilted |= n.dot(d->unit_normal()) < kTiltedCos * area2;
   if (at_feature || tilted) {
     const Eigen::Vector3d centroid = (a + b + c) / 3.0;
     const SurfaceProjection sp =
@@ -123,16 +124,16 @@ bool RemeshState::triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b
       return false;
     }
   }
-  quality = alpha(a, b, c, SymmetricMatrix3d::mean(da.tinv, db.tinv, dc.tinv), rn);
+  quality = alpha(a, b, c, PackedSymmetricMatrix3::mean(da.tinv, db.tinv, dc.tinv), rn);
   return quality > 0;
 }
 
 double RemeshState::face_alpha(OpenMesh::FaceHandle f) const {
   auto it = mesh.cfv_iter(f);
   const auto a = *it, b = *++it, c = *++it;
-  Eigen::Vector3d rn = vd(a).normal + vd(b).normal + vd(c).normal;
-  return alpha(pos(a), pos(b), pos(c), SymmetricMatrix3d::mean(vd(a).tinv, vd(b).tinv, vd(c).tinv),
-               rn);
+  Eigen::Vector3d rn = vd(a).unit_normal() + vd(b).unit_normal() + vd(c).unit_normal();
+  return alpha(pos(a), pos(b), pos(c),
+               PackedSymmetricMatrix3::mean(vd(a).tinv, vd(b).tinv, vd(c).tinv), rn);
 }
 
 bool RemeshState::feature_chord_ok(std::uint32_t curve, const Eigen::Vector3d& a,
@@ -222,7 +223,7 @@ VertexData RemeshState::make_vertex_data(const Eigen::Vector3d& q, const Eigen::
                                          std::uint32_t segment) const {
   VertexData d;
   d.tinv = tinv_at(q);
-  d.normal = normal;
+  d.set_normal(normal);
   d.triangle = triangle;
   d.curve = curve;
   d.segment = segment;
@@ -237,10 +238,11 @@ bool place_moved_vertex(const RemeshState& s, OpenMesh::VertexHandle v,
   if (d.curve != kNoCurve) {
     const CurveProjection c = s.ref.project_to_curve(d.curve, target, d.segment);
     q = c.point;
-    dq = s.make_vertex_data(q, d.normal, c.triangle != kNoTriangle ? c.triangle : d.triangle,
+    dq = s.make_vertex_data(q, d.unit_normal(), c.triangle != kNoTriangle ? c.triangle : d.triangle,
                             d.curve, c.segment);
   } else {
-    const Eigen::Vector3d t = target - d.normal * d.normal.dot(target - p);
+    const Eigen::Vector3d n = d.unit_normal();
+    const Eigen::Vector3d t = target - n * n.dot(target - p);
     const SurfaceProjection sp = s.ref.project_to_surface(t, d.triangle);
     q = sp.point;
     dq = s.make_vertex_data(q, sp.normal, sp.triangle, kNoCurve, kNoSegment);

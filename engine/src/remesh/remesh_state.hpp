@@ -34,14 +34,20 @@ inline double distance_to_segment(const Eigen::Vector3d& q, const Eigen::Vector3
 // walked first.
 inline constexpr std::array<double, 3> kChordGuardFractions = {0.25, 0.5, 0.75};
 
+// 56 bytes (bunny_loop2 starts the remesh with 557 k vertices): T⁻¹ and the normal in float.
 struct VertexData {
-  SymmetricMatrix3d tinv;                             // T⁻¹ of the metric at the vertex
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // reference normal (unit)
-  std::uint32_t triangle = kNoTriangle;               // input triangle under the vertex
-  std::uint32_t curve = kNoCurve;                     // feature curve (non-corner feature)
-  std::uint32_t segment = kNoSegment;                 // segment hint on that curve
-  bool corner = false;                                // never moves, never removed
+  PackedSymmetricMatrix3 tinv;  // T⁻¹ of the metric at the vertex
+  // Reference normal (unit), in float: it only signs orientations and spans tangent planes.
+  Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();
+  std::uint32_t triangle = kNoTriangle;  // input triangle under the vertex
+  std::uint32_t curve = kNoCurve;        // feature curve (non-corner feature)
+  std::uint32_t segment = kNoSegment;    // segment hint on that curve
+  bool corner = false;                   // never moves, never removed
+
+  Eigen::Vector3d unit_normal() const { return normal.cast<double>(); }
+  void set_normal(const Eigen::Vector3d& n) { normal = n.cast<float>(); }
 };
+static_assert(sizeof(VertexData) == 56);
 
 struct EdgeData {
   std::uint8_t flags = 0;  // EdgeFlag bits (boundary / sharp)
@@ -97,18 +103,18 @@ class RemeshState {
   }
 
   // Metric length of segment a-b given the ends' T⁻¹ (mean of the two end lengths).
-  static double metric_length(const SymmetricMatrix3d& ta, const SymmetricMatrix3d& tb,
+  static double metric_length(const PackedSymmetricMatrix3& ta, const PackedSymmetricMatrix3& tb,
                               const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     const Eigen::Vector3d e = b - a;
     return 0.5 * ((ta * e).norm() + (tb * e).norm());
   }
   // T⁻¹ of the metric at q, exactly symmetric.
-  SymmetricMatrix3d tinv_at(const Eigen::Vector3d& q) const;
+  PackedSymmetricMatrix3 tinv_at(const Eigen::Vector3d& q) const;
   double edge_length(OpenMesh::EdgeHandle e) const;
   // Metric quality α = 4√3·A/Σℓ² with the mean T⁻¹ of the corners; signed by the reference
   // normal (negative when the triangle faces against it).
   static double alpha(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-                      const SymmetricMatrix3d& tmean, const Eigen::Vector3d& ref_normal);
+                      const Eigen::Matrix3d& tmean, const Eigen::Vector3d& ref_normal);
   // Whether triangle (a,b,c) with these corner data is non-degenerate and within the normal
   // angle of its reference normal; returns its α in `quality` (−1 when rejected).
   bool triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
