@@ -13,6 +13,7 @@
 #include "acsmesh/remesh_pipeline.hpp"
 #include "commands.hpp"
 #include "progress_bar.hpp"
+#include "tolerance_warning.hpp"
 #ifdef ACSMESH_WITH_SERVICE
 #include "remote_remesh.hpp"
 #endif
@@ -77,6 +78,9 @@ int run_remesh(RemeshArgs& args) {
               mesh.n_faces(), args.output.c_str());
   if (!args.quiet) {
     if (args.p.measure_quality) std::fputs(to_text(out.outcome.quality).c_str(), stdout);
+  }
+  if (args.p.measure_quality) {
+    warn_when_beyond_tolerance(out.outcome.quality.hausdorff, args.p.hausdorff);
   }
   if (!args.report.empty()) {
     std::ofstream file(args.report);

@@ -69,6 +69,18 @@ check "fandisk --hausdorff 1e-3: Hausdorff <= 1e-3 D and fewer triangles than by
 import json, sys
 h, d = (json.load(open('$tmp/%s.json' % k)) for k in ('fandisk_h', 'fandisk'))
 sys.exit(0 if h['hausdorff']['max'] <= 1e-3 and h['triangles'] < d['triangles'] else 1)"
+check "fandisk --hausdorff 1e-3: the report states the request and that it was kept" "$py" -c "
+import json, sys
+h = json.load(open('$tmp/fandisk_h.json'))['hausdorff']
+sys.exit(0 if h['requested'] == 1e-3 and h['within_requested'] is True else 1)"
+"$bin" remesh "$data/fandisk.off" -o "$tmp/fandisk_h_again.obj" --quiet --hausdorff 1e-3 \
+  >/dev/null 2>"$tmp/fandisk_h_stderr.txt"
+check "fandisk --hausdorff 1e-3: no tolerance warning when it was kept" \
+  test "$(grep -c 'beyond the requested' "$tmp/fandisk_h_stderr.txt")" = 0
+check "the default report has no requested tolerance" "$py" -c "
+import json, sys
+h = json.load(open('$tmp/fandisk.json'))['hausdorff']
+sys.exit(0 if h['requested'] is None and h['within_requested'] is None else 1)"
 remesh_and_check fandisk_h_gc "$data/fandisk.off" 1 0 "" --hausdorff 1e-3 --curvature-ratio 0.15
 check "fandisk --hausdorff with an explicit γc keeps it (more triangles than its default γc 1)" "$py" -c "
 import json, sys

@@ -53,8 +53,12 @@ check "remote report sampled 100000 points per direction (+ vertices)" test \
 "$bin" remesh "$data/fandisk.off" -o "$tmp/local_h.obj" --hausdorff 1e-3 --quiet --no-quality \
   >/dev/null
 "$bin" remesh "$data/fandisk.off" -o "$tmp/remote_h.obj" --hausdorff 1e-3 --server "$addr" \
-  --quiet >/dev/null
+  --quiet --report "$tmp/remote_h.json" >/dev/null 2>"$tmp/remote_h_stderr.txt"
 check "remesh --server --hausdorff exit 0" test $? -eq 0
+check "--hausdorff: the server's report states the request and that it was kept" test \
+  "$(json "$tmp/remote_h.json" "j['hausdorff']['requested'] == 1e-3 and j['hausdorff']['within_requested']")" = True
+check "--hausdorff: no tolerance warning when it was kept" \
+  test "$(grep -c 'beyond the requested' "$tmp/remote_h_stderr.txt")" = 0
 same_mesh "$tmp/local_h.obj" "$tmp/remote_h.obj"
 check "--hausdorff: service and in-process give the same mesh" test $? -eq 0
 

@@ -303,6 +303,25 @@ TEST(QualityReport, JsonAndText) {
   const auto k = nlohmann::json::parse(to_json(measure_quality(m, m, nullptr, few_samples())));
   EXPECT_TRUE(k["metric_length"].is_null());
   EXPECT_FALSE(k["alpha"]["in_metric"].get<bool>());
+  // No tolerance asked for: nothing to be within.
+  EXPECT_TRUE(j["hausdorff"]["requested"].is_null());
+  EXPECT_TRUE(j["hausdorff"]["within_requested"].is_null());
+  EXPECT_EQ(text.find("requested"), std::string::npos);
+}
+
+// A tolerance asked for is reported with whether the sampled distance kept within it.
+TEST(QualityReport, SaysWhetherTheRequestedToleranceWasKept) {
+  QualityReport r;
+  r.hausdorff = 1.5e-3;
+  r.hausdorff_requested = 1e-3;
+  auto j = nlohmann::json::parse(to_json(r));
+  EXPECT_EQ(j["hausdorff"]["requested"].get<double>(), 1e-3);
+  EXPECT_FALSE(j["hausdorff"]["within_requested"].get<bool>());
+  EXPECT_NE(to_text(r).find("requested 1.000e-03: NOT within"), std::string::npos);
+  r.hausdorff = 1e-3;  // at the tolerance is within it
+  j = nlohmann::json::parse(to_json(r));
+  EXPECT_TRUE(j["hausdorff"]["within_requested"].get<bool>());
+  EXPECT_NE(to_text(r).find("requested 1.000e-03: within"), std::string::npos);
 }
 
 }  // namespace

@@ -82,6 +82,8 @@ TEST(RemeshPipeline, TheReportIsTheOneAgainstTheTriangulatedInput) {
   EXPECT_EQ(q.mean_distance_backward, again.mean_distance_backward);
   EXPECT_EQ(q.samples_backward, again.samples_backward);
   EXPECT_EQ(q.inverted_triangles, again.inverted_triangles);
+  EXPECT_EQ(q.hausdorff_requested, p.hausdorff);
+  EXPECT_TRUE(q.hausdorff_within_requested()) << q.hausdorff;
 
   std::size_t sharp = 0, corners = 0;
   for (auto e : prepared.mesh.edges()) sharp += prepared.is_feature_edge(e);

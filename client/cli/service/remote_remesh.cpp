@@ -4,10 +4,13 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "acsmesh/input_error.hpp"
 #include "acsmesh/mesh_io.hpp"
 #include "acsmesh_client.hpp"
 #include "progress_bar.hpp"
+#include "tolerance_warning.hpp"
 
 namespace acsmesh::cli {
 
@@ -98,6 +101,12 @@ int run_job(const RemoteRemeshJob& job) {
     std::printf(
         "  %.1f %% of edges in [1/sqrt2, sqrt2], min angle %.2f deg, %.3f s on the server\n",
         100.0 * report.edges_in_unit_range(), report.min_angle_degrees(), report.seconds());
+  }
+  // The server's full report says how far the result is from the input.
+  const nlohmann::json full = nlohmann::json::parse(report.json(), nullptr, false);
+  if (full.is_object() && full.contains("hausdorff") && full["hausdorff"].contains("max") &&
+      full["hausdorff"]["max"].is_number()) {
+    warn_when_beyond_tolerance(full["hausdorff"]["max"].get<double>(), p.hausdorff);
   }
   if (!job.report.empty()) {
     std::ofstream file(job.report);

@@ -60,6 +60,10 @@ struct QualityReport {
   double hausdorff_forward = 0, hausdorff_backward = 0, hausdorff = 0;
   double mean_distance_forward = 0, mean_distance_backward = 0;
   std::size_t samples_forward = 0, samples_backward = 0;  // random points + vertices
+  // The Hausdorff tolerance asked for (`--hausdorff`, relative to D; 0: none; filled by the
+  // caller), and whether the sampled distance kept within it.
+  double hausdorff_requested = 0;
+  bool hausdorff_within_requested() const { return hausdorff <= hausdorff_requested; }
 
   // Features (filled by the caller).
   std::size_t sharp_edges_input = 0, sharp_edges_output_kept = 0;

@@ -62,6 +62,13 @@ std::string to_json(const QualityReport& r, int indent) {
                     {"mean_backward", number(r.mean_distance_backward)},
                     {"samples_forward", r.samples_forward},
                     {"samples_backward", r.samples_backward}};
+  if (r.hausdorff_requested > 0) {
+    j["hausdorff"]["requested"] = number(r.hausdorff_requested);
+    j["hausdorff"]["within_requested"] = r.hausdorff_within_requested();
+  } else {
+    j["hausdorff"]["requested"] = nullptr;
+    j["hausdorff"]["within_requested"] = nullptr;
+  }
   j["features"] = {{"sharp_edges_input", r.sharp_edges_input},
                    {"sharp_edges_output_kept", r.sharp_edges_output_kept},
                    {"corners_input", r.corners_input},
@@ -91,7 +98,12 @@ std::string to_text(const QualityReport& r) {
   s += format("hausdorff / D: forward %.3e backward %.3e max %.3e", r.hausdorff_forward,
               r.hausdorff_backward, r.hausdorff) +
        " (" + std::to_string(r.samples_forward) + " / " + std::to_string(r.samples_backward) +
-       " samples)\n";
+       " samples)";
+  if (r.hausdorff_requested > 0) {
+    s += format(", requested %.3e: ", r.hausdorff_requested) +
+         (r.hausdorff_within_requested() ? "within" : "NOT within");
+  }
+  s += "\n";
   s += format("mean distance / D: forward %.3e backward %.3e\n", r.mean_distance_forward,
               r.mean_distance_backward);
   if (r.sharp_edges_input || r.corners_input) {

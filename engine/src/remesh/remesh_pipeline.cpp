@@ -266,6 +266,7 @@ RemeshOutcome remesh_stages(const PreparedMesh& prepared,
     out.quality =
         measure_quality(out.result.mesh, reference->input_triangles(), &control_space, quality);
     count_features(features, out.result, out.quality);
+    out.quality.hausdorff_requested = p.hausdorff;
     out.quality.stage_seconds = std::move(times);
     out.quality.stage_seconds.emplace_back(to_string(PipelineStage::kQuality), seconds_since(t0));
   }

@@ -1,0 +1,15 @@
+#include "tolerance_warning.hpp"
+
+#include <cstdio>
+
+namespace acsmesh {
+
+void warn_when_beyond_tolerance(double measured, double requested) {
+  if (!(requested > 0) || !(measured > requested)) return;
+  std::fprintf(stderr,
+               "warning: the result's sampled Hausdorff distance is %.3e of the bounding-box "
+               "diagonal, beyond the requested --hausdorff %.3e (the result is written anyway)\n",
+               measured, requested);
+}
+
+}  // namespace acsmesh
