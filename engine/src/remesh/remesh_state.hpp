@@ -17,7 +17,7 @@
 #include "acsmesh/remesher.hpp"
 #include "acsmesh/triangle_bvh.hpp"
 #include "remesh/change_stamps.hpp"
-#include "remesh/symmetric_matrix.hpp"
+#include "remesh/packed_symmetric_matrix.hpp"
 
 namespace acsmesh::remesh_ops {
 

@@ -11,7 +11,7 @@
 #include <random>
 
 #include "acsmesh/metric.hpp"
-#include "remesh/symmetric_matrix.hpp"
+#include "remesh/packed_symmetric_matrix.hpp"
 
 namespace acsmesh {
 namespace {
