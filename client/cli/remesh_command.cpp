@@ -79,8 +79,9 @@ int run_remesh(RemeshArgs& args) {
   if (!args.quiet) {
     if (args.p.measure_quality) std::fputs(to_text(out.outcome.quality).c_str(), stdout);
   }
-  if (args.p.measure_quality) {
-    warn_when_beyond_tolerance(out.outcome.quality.hausdorff, args.p.hausdorff);
+  const QualityReport& q = out.outcome.quality;
+  if (args.p.measure_quality && q.hausdorff_requested > 0 && !q.hausdorff_within_requested()) {
+    warn_tolerance_not_kept(q.hausdorff, q.hausdorff_requested);
   }
   if (!args.report.empty()) {
     std::ofstream file(args.report);

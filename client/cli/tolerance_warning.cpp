@@ -4,8 +4,7 @@
 
 namespace acsmesh {
 
-void warn_when_beyond_tolerance(double measured, double requested) {
-  if (!(requested > 0) || !(measured > requested)) return;
+void warn_tolerance_not_kept(double measured, double requested) {
   std::fprintf(stderr,
                "warning: the result's sampled Hausdorff distance is %.3e of the bounding-box "
                "diagonal, beyond the requested --hausdorff %.3e (the result is written anyway)\n",

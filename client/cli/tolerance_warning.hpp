@@ -5,7 +5,9 @@
 
 namespace acsmesh {
 
-// Prints the warning on stderr when requested > 0 and measured > requested (both × D).
-void warn_when_beyond_tolerance(double measured, double requested);
+// Prints the warning on stderr for a report that says the tolerance was not kept
+// (QualityReport::hausdorff_within_requested, `hausdorff.within_requested` in its JSON): the
+// measured and requested distances are the report's, both × D.
+void warn_tolerance_not_kept(double measured, double requested);
 
 }  // namespace acsmesh

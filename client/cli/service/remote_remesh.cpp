@@ -102,11 +102,16 @@ int run_job(const RemoteRemeshJob& job) {
         "  %.1f %% of edges in [1/sqrt2, sqrt2], min angle %.2f deg, %.3f s on the server\n",
         100.0 * report.edges_in_unit_range(), report.min_angle_degrees(), report.seconds());
   }
-  // The server's full report says how far the result is from the input.
+  // The server's full report says whether the result kept the tolerance asked for.
   const nlohmann::json full = nlohmann::json::parse(report.json(), nullptr, false);
-  if (full.is_object() && full.contains("hausdorff") && full["hausdorff"].contains("max") &&
-      full["hausdorff"]["max"].is_number()) {
-    warn_when_beyond_tolerance(full["hausdorff"]["max"].get<double>(), p.hausdorff);
+  if (full.is_object() && full.contains("hausdorff")) {
+    const nlohmann::json& h = full["hausdorff"];
+    const auto number = [&](const char* key) {
+      return h.contains(key) && h[key].is_number() ? h[key].get<double>() : 0.0;
+    };
+    const bool not_kept = h.contains("within_requested") && h["within_requested"].is_boolean() &&
+                          !h["within_requested"].get<bool>();
+    if (not_kept) warn_tolerance_not_kept(number("max"), number("requested"));
   }
   if (!job.report.empty()) {
     std::ofstream file(job.report);
