@@ -107,7 +107,9 @@ TEST(RemeshFarInput, ARecordedRunLeavesTheSameMeshAsMeasuringAll) {
       remesh_ops::FarInputRecord record;
       remesh_ops::FarInputRecord* r = recorded ? &record : nullptr;
       splits[recorded][0] = remesh_ops::refine_far_input(s, 0.0, r);
-      if (recorded) EXPECT_TRUE(record.valid);
+      if (recorded) {
+        EXPECT_TRUE(record.valid);
+      }
       int k = 0;
       for (auto v : s.mesh.vertices()) {
         if (s.is_feature(v) || ++k % 40 != 0) continue;

@@ -93,8 +93,13 @@ bool RemeshState::triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b
   // neighbours (a folded sliver of a scan) does not count when the surface around it sees the
   // triangle from the front, as in the quality report's inversion count. (Feature vertices sit
   // on several facets, their hint is just one of them.)
+  // Tilted: more than ~45° from a corner's reference normal (the wedge test below).
+  constexpr double kTiltedCos = 0.7;
+  bool tilted = false;
   for (const VertexData* d : {&da, &db, &dc}) {
-    if (n.dot(d->unit_normal()) <= 0) return false;
+    const double facing = n.dot(d->unit_normal());
+    if (facing <= 0) return false;
+    tilted |= facing < kTiltedCos * area2;
     const bool free_vertex = !d->corner && d->curve == kNoCurve;
     if (free_vertex && d->triangle < input_triangles.triangle_count() &&
         dot_input_facet(n, d->triangle) <= 0 &&
@@ -109,12 +114,8 @@ bool RemeshState::triangle_ok(const Eigen::Vector3d& a, const Eigen::Vector3d& b
   // (a local descent from their hint can settle on the wedge's other sheet); tilted ones
   // locally from a corner's facet, since testing every triangle doubled the remesh time. The
   // tilted case removed the one inverted triangle camelhead had at --hausdorff 2e-3 and 3e-3.
-  constexpr double kTiltedCos = 0.7;
   const bool at_feature = da.corner || da.curve != kNoCurve || db.corner || db.curve != kNoCurve ||
                           dc.corner || dc.curve != kNoCurve;
-  bool tilted = false;
-  for (const VertexData* d : {&da, &db, &dc})
-    tilted |= n.dot(d->unit_normal()) < kTiltedCos * area2;
   if (at_feature || tilted) {
     const Eigen::Vector3d centroid = (a + b + c) / 3.0;
     const SurfaceProjection sp =

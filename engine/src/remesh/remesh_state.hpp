@@ -141,7 +141,8 @@ class RemeshState {
                         std::array<double, 3>& bounds) const;
   // Whether chord q-x, replacing chord r-x of the surface (r: the point q was placed for), is
   // at each guard point within the tolerance or no farther from the input than r-x's point
-  // (exact distances, for the few refinement splits that fail chord_near_input).
+  // (q-x's distances from a local search, r-x's from the global one; for the few refinement
+  // splits that fail chord_near_input).
   bool chord_no_farther_than_replaced(const Eigen::Vector3d& q, const Eigen::Vector3d& r,
                                       const Eigen::Vector3d& x, std::uint32_t hint) const;
   // Vertex data for a point placed on the reference (metric looked up at the point).
