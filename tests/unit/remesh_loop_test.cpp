@@ -256,7 +256,31 @@ TEST(RemeshLoop, InvalidParametersAreRejected) {
   RemeshParameters angle;
   angle.max_normal_angle_degrees = 120;
   EXPECT_THROW(angle.validate(), InputError);
+  RemeshParameters steps;
+  steps.first_pass_smoothing_steps = -1;
+  EXPECT_THROW(steps.validate(), InputError);
+  steps.first_pass_smoothing_steps = 2;
+  steps.smoothing_steps = 101;
+  EXPECT_THROW(steps.validate(), InputError);
   EXPECT_NO_THROW(RemeshParameters{}.validate());
+}
+
+// The first pass takes first_pass_smoothing_steps, the later ones smoothing_steps: with none in
+// the first and one pass, nothing is smoothed; a second pass of one step moves vertices.
+TEST(RemeshLoop, FirstPassTakesItsOwnSmoothingSteps) {
+  auto p = testing::uniform_pipeline(testing::icosphere(1.0, 3, 0.3), 0.2);
+  RemeshParameters params;
+  params.first_pass_smoothing_steps = 0;
+  params.smoothing_steps = 1;
+  params.max_passes = 1;
+  EXPECT_EQ(testing::run_remesh(p, params).stats.smoothing_moves, 0u);
+  params.max_passes = 2;
+  const RemeshResult two = testing::run_remesh(p, params);
+  ASSERT_EQ(two.stats.passes, 2u);
+  EXPECT_GT(two.stats.smoothing_moves, 0u);
+  params.first_pass_smoothing_steps = 1;
+  params.max_passes = 1;
+  EXPECT_GT(testing::run_remesh(p, params).stats.smoothing_moves, 0u);
 }
 
 }  // namespace

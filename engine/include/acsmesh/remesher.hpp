@@ -20,8 +20,12 @@ struct TriangulatedMesh;
 struct RemeshParameters {
   double split_length = 1.5, split_length_boundary = 1.8;  // metric lengths (paper's code)
   double collapse_length = 0.68, collapse_length_boundary = 0.65;
-  int max_passes = 10;             // outer iterations
-  int smoothing_steps = 3;         // per pass
+  int max_passes = 10;  // outer iterations
+  // Smoothing steps of the first pass, which starts from the input's vertices, and of each
+  // later pass, which only re-settles what its splits and collapses changed (a third step per
+  // pass moved as many vertices as the second, for the same figures; docs/remeshing.md).
+  int first_pass_smoothing_steps = 2;
+  int smoothing_steps = 1;
   double hausdorff_tolerance = 0;  // absolute distance; 0 = no guard beyond the projection
   double min_quality = 0.05;       // no operation creates a metric α below this unless it improves
   double max_normal_angle_degrees = 60;  // max angle of a triangle normal from the reference

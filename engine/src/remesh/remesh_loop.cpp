@@ -39,6 +39,9 @@ void RemeshParameters::validate() const {
   }
   if (max_passes < 0 || max_passes > 1000) fail("max_passes", "must be in [0, 1000]");
   if (smoothing_steps < 0 || smoothing_steps > 100) fail("smoothing_steps", "must be in [0, 100]");
+  if (first_pass_smoothing_steps < 0 || first_pass_smoothing_steps > 100) {
+    fail("first_pass_smoothing_steps", "must be in [0, 100]");
+  }
   if (!(std::isfinite(hausdorff_tolerance) && hausdorff_tolerance >= 0)) {
     fail("hausdorff_tolerance", "must be a finite number >= 0");
   }
@@ -255,9 +258,10 @@ RemeshResult remesh(TriangulatedMesh&& start, const ReferenceGeometry& reference
     // Guard point bounds carry over between the steps (vertices only move in between).
     remesh_ops::ChordBoundCache chord_bounds;
     if (params.hausdorff_tolerance > 0) chord_bounds.begin(s.mesh);
-    for (int k = 0; k < params.smoothing_steps; ++k) {
+    const int steps = pass == 0 ? params.first_pass_smoothing_steps : params.smoothing_steps;
+    for (int k = 0; k < steps; ++k) {
       stats.smoothing_moves += remesh_ops::smooth_vertices(s, &chord_bounds);
-      within_pass(0.5 + 0.4 * (k + 1) / params.smoothing_steps);
+      within_pass(0.5 + 0.4 * (k + 1) / steps);
     }
     chord_bounds.end();
     stats.seconds_smooth += seconds_since(t0);
