@@ -43,7 +43,7 @@ TEST(RemeshLoop, SphereReachesUniformSizeAndStaysOnTheSphere) {
   auto p = testing::uniform_pipeline(testing::icosphere(r, 4, 0.3), h);
   const RemeshResult out = testing::run_remesh(p);
   const TriMesh& m = out.mesh;
-  EXPECT_GT(out.stats.splits, 0u);
+  EXPECT_GT(out.stats.collapses, 0u);
   EXPECT_GE(testing::share_in_range(m, *p.cs), 0.9);
   EXPECT_GE(testing::min_alpha(m, *p.cs, *p.reference), 0.2);
   EXPECT_LE(testing::share_small_angles(m), 0.02);
@@ -60,6 +60,22 @@ TEST(RemeshLoop, SphereReachesUniformSizeAndStaysOnTheSphere) {
     EXPECT_NEAR(to_eigen(m.normal(f)).norm(), 1.0, 1e-12);
   }
   // About the number of triangles an ideal size-h mesh of the sphere has.
+  const double ideal = 4 * M_PI * r * r / (std::sqrt(3.0) / 4 * h * h);
+  EXPECT_GT(m.n_faces(), 0.5 * ideal);
+  EXPECT_LT(m.n_faces(), 2.0 * ideal);
+}
+
+TEST(RemeshLoop, CoarseSphereIsRefinedToUniformSize) {
+  const double r = 1.0, h = 0.1;
+  // Level 2 input (edges ~0.3): every edge is split at least once.
+  auto p = testing::uniform_pipeline(testing::icosphere(r, 2, 0.0), h);
+  const RemeshResult out = testing::run_remesh(p);
+  const TriMesh& m = out.mesh;
+  EXPECT_GT(out.stats.splits, p.triangles.mesh.n_edges());
+  EXPECT_GE(testing::share_in_range(m, *p.cs), 0.9);
+  EXPECT_GE(testing::min_alpha(m, *p.cs, *p.reference), 0.2);
+  EXPECT_EQ(boundary_loops(m), 0);
+  EXPECT_EQ(euler_characteristic(m), 2);
   const double ideal = 4 * M_PI * r * r / (std::sqrt(3.0) / 4 * h * h);
   EXPECT_GT(m.n_faces(), 0.5 * ideal);
   EXPECT_LT(m.n_faces(), 2.0 * ideal);

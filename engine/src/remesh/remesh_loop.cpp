@@ -265,9 +265,8 @@ RemeshResult remesh(TriangulatedMesh&& start, const ReferenceGeometry& reference
     }
     chord_bounds.end();
     stats.seconds_smooth += seconds_since(t0);
-    t0 = Clock::now();
-    stats.flips += remesh_ops::flip_edges(s);
-    stats.seconds_flip += seconds_since(t0);
+    // No flip sweep after smoothing (the paper's order): the next pass flips after its
+    // collapses, and the last pass's moves are followed by the cleanup (docs/remeshing.md).
     s.compact();
     stats.splits += splits;
     stats.collapses += collapses;
