@@ -353,5 +353,41 @@ TEST(TriangleBvh, AnyWithinAnswersAsClosestPointWithin) {
   EXPECT_GT(outside, 800);
 }
 
+// Ignored triangles are as if they were not in the set: the answers equal those of a BVH over
+// the others only (the same distances, and the same triangles in the full set's indices).
+TEST(TriangleBvh, IgnoredTrianglesAreLeftOut) {
+  const TriangleSet s = from_soup(testing::icosphere(1.0, 3));
+  const TriangleBvh bvh(s.points, s.triangles);
+  std::vector<std::uint8_t> ignored(s.triangles.size(), 0);
+  TriangleSet kept{s.points, {}};
+  std::vector<std::uint32_t> full_index;
+  for (std::size_t t = 0; t < s.triangles.size(); ++t) {
+    // The upper half of the sphere is ignored, and every third triangle of the lower.
+    const auto& c = s.triangles[t];
+    const double z = (s.points[c[0]] + s.points[c[1]] + s.points[c[2]]).z();
+    ignored[t] = z > 0 || t % 3 == 0;
+    if (!ignored[t]) {
+      kept.triangles.push_back(c);
+      full_index.push_back(static_cast<std::uint32_t>(t));
+    }
+  }
+  const TriangleBvh others(kept.points, kept.triangles);
+  int moved = 0;
+  for (const auto& p : random_queries(s, 500, 23)) {
+    SurfacePoint a, b;
+    ASSERT_TRUE(bvh.closest_point_within(p, std::numeric_limits<double>::infinity(), a, ignored));
+    ASSERT_TRUE(others.closest_point_within(p, std::numeric_limits<double>::infinity(), b));
+    EXPECT_EQ(a.squared_distance, b.squared_distance);
+    EXPECT_EQ(a.triangle, full_index[b.triangle]);
+    EXPECT_FALSE(ignored[a.triangle]);
+    moved += a.squared_distance > bvh.closest_point(p).squared_distance;
+    for (double r2 : {a.squared_distance * (1 - 1e-12), a.squared_distance * (1 + 1e-12)}) {
+      EXPECT_EQ(bvh.any_within(p, r2, ignored), others.any_within(p, r2));
+    }
+  }
+  // Most queries above the equator had their nearest triangle left out.
+  EXPECT_GT(moved, 150);
+}
+
 }  // namespace
 }  // namespace acsmesh

@@ -61,6 +61,12 @@ class TriangleBvh {
   // Whether closest_point_within(p, max_squared_distance, ·) would find a point, without
   // finding the closest: it stops at the first triangle closer than that.
   bool any_within(const Eigen::Vector3d& p, double max_squared_distance) const;
+  // The same two queries over the triangles t with ignored[t] == 0 only (ignored has one entry
+  // per triangle): the set's other triangles as if they were not there.
+  bool closest_point_within(const Eigen::Vector3d& p, double max_squared_distance,
+                            SurfacePoint& out, std::span<const std::uint8_t> ignored) const;
+  bool any_within(const Eigen::Vector3d& p, double max_squared_distance,
+                  std::span<const std::uint8_t> ignored) const;
 
   // True when there is no triangle.
   bool empty() const { return triangles_.empty(); }
@@ -97,6 +103,13 @@ class TriangleBvh {
   // runs on each leaf reached and ends the walk by returning true.
   template <typename Skip, typename Visit>
   void walk_nearer_first(const Eigen::Vector3d& p, Skip&& skip, Visit&& visit) const;
+  // The two queries, leaving out the triangles ignored(id) is true for.
+  template <typename Ignored>
+  bool closest_within(const Eigen::Vector3d& p, double max_squared_distance, SurfacePoint& out,
+                      Ignored&& ignored) const;
+  template <typename Ignored>
+  bool any_within_unless(const Eigen::Vector3d& p, double max_squared_distance,
+                         Ignored&& ignored) const;
 
   // Owned arrays (empty when viewing the caller's); points_ and triangles_ view either.
   std::vector<Eigen::Vector3d> own_points_;

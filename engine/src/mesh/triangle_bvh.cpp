@@ -300,6 +300,29 @@ void TriangleBvh::walk_nearer_first(const Eigen::Vector3d& p, Skip&& skip, Visit
 
 bool TriangleBvh::closest_point_within(const Eigen::Vector3d& p, double max_squared_distance,
                                        SurfacePoint& out) const {
+  return closest_within(p, max_squared_distance, out, [](std::uint32_t) { return false; });
+}
+
+bool TriangleBvh::closest_point_within(const Eigen::Vector3d& p, double max_squared_distance,
+                                       SurfacePoint& out,
+                                       std::span<const std::uint8_t> ignored) const {
+  return closest_within(p, max_squared_distance, out,
+                        [&](std::uint32_t id) { return ignored[id] != 0; });
+}
+
+bool TriangleBvh::any_within(const Eigen::Vector3d& p, double max_squared_distance) const {
+  return any_within_unless(p, max_squared_distance, [](std::uint32_t) { return false; });
+}
+
+bool TriangleBvh::any_within(const Eigen::Vector3d& p, double max_squared_distance,
+                             std::span<const std::uint8_t> ignored) const {
+  return any_within_unless(p, max_squared_distance,
+                           [&](std::uint32_t id) { return ignored[id] != 0; });
+}
+
+template <typename Ignored>
+bool TriangleBvh::closest_within(const Eigen::Vector3d& p, double max_squared_distance,
+                                 SurfacePoint& out, Ignored&& ignored) const {
   if (nodes_.empty()) return false;
   double best = max_squared_distance;
   bool found = false;
@@ -313,6 +336,7 @@ bool TriangleBvh::closest_point_within(const Eigen::Vector3d& p, double max_squa
       [&](const Node& leaf) {
         for (std::uint32_t i = leaf.first; i < leaf.first + leaf.count; ++i) {
           const std::uint32_t id = leaf_triangles_[i];
+          if (ignored(id)) continue;
           const auto& t = triangles_[id];
           SurfacePoint s =
               closest_point_on_triangle(p, points_[t[0]], points_[t[1]], points_[t[2]]);
@@ -329,7 +353,9 @@ bool TriangleBvh::closest_point_within(const Eigen::Vector3d& p, double max_squa
   return found;
 }
 
-bool TriangleBvh::any_within(const Eigen::Vector3d& p, double max_squared_distance) const {
+template <typename Ignored>
+bool TriangleBvh::any_within_unless(const Eigen::Vector3d& p, double max_squared_distance,
+                                    Ignored&& ignored) const {
   if (nodes_.empty()) return false;
   // The boxes closest_point_within skips before it has found anything, in the same order.
   bool found = false;
@@ -337,7 +363,9 @@ bool TriangleBvh::any_within(const Eigen::Vector3d& p, double max_squared_distan
       p, [&](double distance) { return distance >= max_squared_distance; },
       [&](const Node& leaf) {
         for (std::uint32_t i = leaf.first; i < leaf.first + leaf.count; ++i) {
-          const auto& t = triangles_[leaf_triangles_[i]];
+          const std::uint32_t id = leaf_triangles_[i];
+          if (ignored(id)) continue;
+          const auto& t = triangles_[id];
           if (closest_point_on_triangle(p, points_[t[0]], points_[t[1]], points_[t[2]])
                   .squared_distance < max_squared_distance) {
             found = true;

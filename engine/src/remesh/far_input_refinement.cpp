@@ -23,6 +23,7 @@
 #include <cmath>
 #include <iterator>
 #include <limits>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -47,11 +48,91 @@ struct FarPoint {
   std::uint32_t face;  // nearest output face
 };
 
+// Exact distances from the output's triangles through one run's rounds: a BVH of the output as
+// the run's first round found it, less the faces that differ from it since, and a small BVH of
+// those faces as they are now (split, or added by splits), rebuilt every round. Rebuilding the
+// whole BVH every round took 2.4 ms of camelhead's 18 k triangles to measure the few vertices
+// still far. Answers are those of a BVH of the whole output: the same triangles, each the same
+// corners in the same order, ties to the lowest face index.
+class OutputDistances {
+ public:
+  // m must have no deleted faces, now or at any refresh (face handles stay as they are).
+  explicit OutputDistances(const TriMesh& m) : base_(m) {
+    base_triangle_of_face_.assign(m.n_faces(), kNone);
+    for (std::size_t t = 0; t < base_.triangle_count(); ++t) {
+      base_triangle_of_face_[base_.source_face(t)] = static_cast<std::uint32_t>(t);
+    }
+    base_ignored_.assign(base_.triangle_count(), 0);
+  }
+
+  // Brings the answers up to the mesh as it is now.
+  void refresh(const TriMesh& m) {
+    std::vector<Eigen::Vector3d> points;
+    std::vector<std::array<std::uint32_t, 3>> triangles;
+    changed_face_.clear();
+    for (auto f : m.faces()) {
+      std::array<std::uint32_t, 3> corners{};
+      int k = 0;
+      for (auto v : m.fv_range(f)) corners[k++] = static_cast<std::uint32_t>(v.idx());
+      const auto i = static_cast<std::size_t>(f.idx());
+      const std::uint32_t t = i < base_triangle_of_face_.size() ? base_triangle_of_face_[i] : kNone;
+      if (t != kNone && same_as_base(m, t, corners)) continue;
+      if (t != kNone) base_ignored_[t] = 1;
+      const auto first = static_cast<std::uint32_t>(points.size());
+      for (std::uint32_t c : corners)
+        points.push_back(to_eigen(m.point(OpenMesh::VertexHandle(static_cast<int>(c)))));
+      triangles.push_back({first, first + 1, first + 2});
+      changed_face_.push_back(static_cast<std::uint32_t>(i));
+    }
+    changed_ = TriangleBvh(std::move(points), std::move(triangles));
+  }
+
+  bool any_within(const Eigen::Vector3d& p, double squared_radius) const {
+    return base_.any_within(p, squared_radius, base_ignored_) ||
+           changed_.any_within(p, squared_radius);
+  }
+
+  // The nearest face and the distance to it.
+  std::pair<double, std::uint32_t> nearest(const Eigen::Vector3d& p) const {
+    constexpr double kAll = std::numeric_limits<double>::infinity();
+    std::pair<double, std::uint32_t> best{kAll, kNone};
+    SurfacePoint sp;
+    if (base_.closest_point_within(p, kAll, sp, base_ignored_)) {
+      best = {sp.squared_distance, base_.source_face(sp.triangle)};
+    }
+    if (changed_.closest_point_within(p, kAll, sp)) {
+      const std::pair<double, std::uint32_t> c{sp.squared_distance, changed_face_[sp.triangle]};
+      if (c < best) best = c;
+    }
+    return {std::sqrt(best.first), best.second};
+  }
+
+ private:
+  static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+
+  bool same_as_base(const TriMesh& m, std::uint32_t t,
+                    const std::array<std::uint32_t, 3>& corners) const {
+    if (base_.triangle(t) != corners) return false;
+    for (std::uint32_t c : corners) {
+      if (base_.point(c) != to_eigen(m.point(OpenMesh::VertexHandle(static_cast<int>(c))))) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  TriangleBvh base_;
+  std::vector<std::uint32_t> base_triangle_of_face_;
+  std::vector<std::uint8_t> base_ignored_;  // per base triangle: its face differs now
+  TriangleBvh changed_;
+  std::vector<std::uint32_t> changed_face_;  // face of each triangle of changed_
+};
+
 // Input vertices farther than the tolerance from the output, farthest first, among
 // `candidates` (null: all of them).
-std::vector<FarPoint> far_input_vertices(const RemeshState& s, double tolerance,
+std::vector<FarPoint> far_input_vertices(const RemeshState& s, const OutputDistances& output,
+                                         double tolerance,
                                          const std::vector<std::uint32_t>* candidates) {
-  const TriangleBvh bvh(s.mesh);
   const auto points = s.ref.input_points();
   const std::size_t n = candidates ? candidates->size() : points.size();
   std::vector<FarPoint> hit(n, FarPoint{0.0, 0, 0});
@@ -60,9 +141,9 @@ std::vector<FarPoint> far_input_vertices(const RemeshState& s, double tolerance,
         for (std::size_t k = r.begin(); k != r.end(); ++k) {
           const std::uint32_t i = candidates ? (*candidates)[k] : static_cast<std::uint32_t>(k);
           // Only points beyond the tolerance matter: one triangle within it settles the rest.
-          if (bvh.any_within(points[i], tolerance * tolerance)) continue;
-          const SurfacePoint far = bvh.closest_point(points[i]);
-          hit[k] = FarPoint{std::sqrt(far.squared_distance), i, bvh.source_face(far.triangle)};
+          if (output.any_within(points[i], tolerance * tolerance)) continue;
+          const auto [distance, face] = output.nearest(points[i]);
+          hit[k] = FarPoint{distance, i, face};
         }
       });
   std::vector<FarPoint> far;
@@ -155,8 +236,19 @@ std::size_t refine_far_input(RemeshState& s, double min_alpha, FarInputRecord* r
                                std::numeric_limits<double>::infinity());
   std::vector<std::uint32_t> candidates;
   bool measure_all = true;
+  std::optional<OutputDistances> output;
   for (int round = 0; round < kRounds; ++round) {
-    s.compact();  // the BVH indexes faces by handle: no deleted ones
+    // The BVHs index faces by handle: no deleted ones (the rounds only split, so this
+    // compacts before the first at most).
+    if (s.deleted_since_compact) {
+      s.compact();
+      output.reset();
+    }
+    if (output) {
+      output->refresh(m);
+    } else {
+      output.emplace(m);
+    }
     // After the first round only the vertices still far then are measured again: a round's
     // splits bring the surface nearer to the input, and measuring all of them each round was
     // ~9 % of bunny's pipeline.
@@ -170,7 +262,7 @@ std::size_t refine_far_input(RemeshState& s, double min_alpha, FarInputRecord* r
       }
     }
     const std::vector<FarPoint> far =
-        far_input_vertices(s, tolerance, measure_all ? nullptr : &candidates);
+        far_input_vertices(s, *output, tolerance, measure_all ? nullptr : &candidates);
     if (first_round && record) {
       // Every vertex not far now is within the tolerance of one of these triangles.
       record->measured = std::move(keys);
