@@ -54,6 +54,11 @@ remesh_and_check t1 "$tmp/t1.obj" 1 0 ""
 remesh_and_check t1_iso "$tmp/t1.obj" 1 1 "" --max-anisotropy 1
 remesh_and_check camelhead "$data/camelhead.off" 0 0 ""
 remesh_and_check camelhead_iso "$data/camelhead.off" 0 1 "" --max-anisotropy 1
+# A CAD plate with holes: with one smoothing step in the passes after the first, a needle
+# (α 0.001) stayed between the corners of two hole rims (docs/remeshing.md, step 4).
+remesh_and_check plate "$data/plate_holes.STL" 1 0 ""
+check "plate_holes: α min >= 0.2 at the defaults" "$py" -c "
+import json, sys; sys.exit(json.load(open('$tmp/plate.json'))['alpha']['min'] < 0.2)"
 if [ -f "$shared/bunny.off" ]; then
   remesh_and_check bunny "$shared/bunny.off" 1 0 ""
   remesh_and_check bunny_iso "$shared/bunny.off" 1 1 "" --max-anisotropy 1

@@ -21,11 +21,11 @@ struct RemeshParameters {
   double split_length = 1.5, split_length_boundary = 1.8;  // metric lengths (paper's code)
   double collapse_length = 0.68, collapse_length_boundary = 0.65;
   int max_passes = 10;  // outer iterations
-  // Smoothing steps of the first pass, which starts from the input's vertices, and of each
-  // later pass, which only re-settles what its splits and collapses changed (a third step per
-  // pass moved as many vertices as the second, for the same figures; docs/remeshing.md).
-  int first_pass_smoothing_steps = 2;
-  int smoothing_steps = 1;
+  // Smoothing steps of the first pass and of each later pass: a third step a pass moved as
+  // many vertices as the second for the same figures; one step in the later passes left a
+  // needle between four corners that no cleanup operation could mend (plate_holes.STL).
+  int first_pass_smoothing_steps = 1;
+  int smoothing_steps = 2;
   double hausdorff_tolerance = 0;  // absolute distance; 0 = no guard beyond the projection
   double min_quality = 0.05;       // no operation creates a metric α below this unless it improves
   double max_normal_angle_degrees = 60;  // max angle of a triangle normal from the reference
