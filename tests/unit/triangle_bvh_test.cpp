@@ -387,6 +387,12 @@ TEST(TriangleBvh, IgnoredTrianglesAreLeftOut) {
   }
   // Most queries above the equator had their nearest triangle left out.
   EXPECT_GT(moved, 150);
+  // One flag per triangle, or the query throws instead of reading past the flags.
+  const std::vector<std::uint8_t> short_flags(s.triangles.size() - 1, 0);
+  SurfacePoint out;
+  EXPECT_THROW(bvh.closest_point_within(Eigen::Vector3d::Zero(), 1.0, out, short_flags),
+               std::invalid_argument);
+  EXPECT_THROW(bvh.any_within(Eigen::Vector3d::Zero(), 1.0, short_flags), std::invalid_argument);
 }
 
 }  // namespace

@@ -62,7 +62,8 @@ class TriangleBvh {
   // finding the closest: it stops at the first triangle closer than that.
   bool any_within(const Eigen::Vector3d& p, double max_squared_distance) const;
   // The same two queries over the triangles t with ignored[t] == 0 only (ignored has one entry
-  // per triangle): the set's other triangles as if they were not there.
+  // per triangle, else std::invalid_argument): the set's other triangles as if they were not
+  // there.
   bool closest_point_within(const Eigen::Vector3d& p, double max_squared_distance,
                             SurfacePoint& out, std::span<const std::uint8_t> ignored) const;
   bool any_within(const Eigen::Vector3d& p, double max_squared_distance,
@@ -97,6 +98,7 @@ class TriangleBvh {
     std::uint32_t first = 0, count = 0;
   };
   void check_indices() const;
+  void check_ignored(std::span<const std::uint8_t> ignored) const;
   void build();
   // Walks the tree from p, nearer child first: a node is skipped when skip(its box's squared
   // distance) says so, asked when it is popped (a bound tightened meanwhile counts); visit(leaf)

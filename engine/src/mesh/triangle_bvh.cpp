@@ -165,6 +165,12 @@ TriangleBvh::TriangleBvh(const TriMesh& mesh) {
   build();
 }
 
+void TriangleBvh::check_ignored(std::span<const std::uint8_t> ignored) const {
+  if (ignored.size() != triangles_.size()) {
+    throw std::invalid_argument("TriangleBvh: ignored needs one flag per triangle");
+  }
+}
+
 void TriangleBvh::check_indices() const {
   for (const auto& t : triangles_) {
     if (t[0] >= points_.size() || t[1] >= points_.size() || t[2] >= points_.size()) {
@@ -306,6 +312,7 @@ bool TriangleBvh::closest_point_within(const Eigen::Vector3d& p, double max_squa
 bool TriangleBvh::closest_point_within(const Eigen::Vector3d& p, double max_squared_distance,
                                        SurfacePoint& out,
                                        std::span<const std::uint8_t> ignored) const {
+  check_ignored(ignored);
   return closest_within(p, max_squared_distance, out,
                         [&](std::uint32_t id) { return ignored[id] != 0; });
 }
@@ -316,6 +323,7 @@ bool TriangleBvh::any_within(const Eigen::Vector3d& p, double max_squared_distan
 
 bool TriangleBvh::any_within(const Eigen::Vector3d& p, double max_squared_distance,
                              std::span<const std::uint8_t> ignored) const {
+  check_ignored(ignored);
   return any_within_unless(p, max_squared_distance,
                            [&](std::uint32_t id) { return ignored[id] != 0; });
 }

@@ -76,8 +76,9 @@ class OutputDistances {
       for (auto v : m.fv_range(f)) corners[k++] = static_cast<std::uint32_t>(v.idx());
       const auto i = static_cast<std::size_t>(f.idx());
       const std::uint32_t t = i < base_triangle_of_face_.size() ? base_triangle_of_face_[i] : kNone;
-      if (t != kNone && same_as_base(m, t, corners)) continue;
-      if (t != kNone) base_ignored_[t] = 1;
+      const bool same = t != kNone && same_as_base(m, t, corners);
+      if (t != kNone) base_ignored_[t] = same ? 0 : 1;
+      if (same) continue;
       const auto first = static_cast<std::uint32_t>(points.size());
       for (std::uint32_t c : corners)
         points.push_back(to_eigen(m.point(OpenMesh::VertexHandle(static_cast<int>(c)))));
