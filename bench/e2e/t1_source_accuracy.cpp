@@ -22,6 +22,7 @@ double quantile(std::vector<double> v, double q) {
 void report(const acsmesh::PreparedMesh& prepared, const acsmesh::ParametricSurface& surface,
             acsmesh::SourceGenerationOptions o) {
   o.contour_sources = false;
+  o.thinning = 0.0;  // the accuracy of the paper's sources, one a face in mode "0"
   const acsmesh::GeneratedSources g = acsmesh::generate_mesh_sources(prepared, o);
   std::vector<Eigen::Vector3d> at;
   for (const auto& s : g.sources) at.push_back(s.position);

@@ -52,9 +52,10 @@ int run_control_space(const ControlSpaceArgs& args) {
   }
   so.reuse = *reuse;
   GeneratedSources g = generate_mesh_sources(prepared, so);
-  std::printf("sources: %zu face + %zu contour from %zu fits (%zu accepted) (%.3f s)\n",
-              g.stats.face_sources, g.stats.contour_sources, g.stats.fits, g.stats.accepted_fits,
-              g.stats.seconds);
+  std::printf(
+      "sources: %zu face + %zu contour from %zu fits (%zu accepted, %zu faces thinned) (%.3f s)\n",
+      g.stats.face_sources, g.stats.contour_sources, g.stats.fits, g.stats.accepted_fits,
+      g.stats.thinned, g.stats.seconds);
 
   const Eigen::AlignedBox3d bbox = bounding_box(prepared.mesh);
   ControlSpaceParameters cp;

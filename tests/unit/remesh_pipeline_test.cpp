@@ -7,8 +7,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
+#include "acsmesh/input_error.hpp"
 #include "acsmesh/mesh_io.hpp"
 #include "acsmesh/polygon_triangulation.hpp"
 #include "acsmesh/prepared_mesh.hpp"
@@ -53,6 +55,25 @@ TEST(RemeshPipeline, CancelInTheQualityStageStopsTheSampling) {
                                    }),
                RemeshCancelled);
   EXPECT_EQ(quality_reports, 3u);  // asked once at the stage start, then between blocks
+}
+
+// The pipeline hands its source thinning to the source generation: on an icosphere far finer
+// than its sizes at --hausdorff 1e-3 most faces are stood for; 0 gives a fit for every face.
+TEST(RemeshPipeline, SourceThinningReachesTheSources) {
+  const PreparedMesh prepared = prepare_mesh(testing::icosphere(1.0, 6));
+  PipelineParameters p;
+  p.hausdorff = 1e-3;
+  const SourceStatistics thinned = build_octree_control_space(prepared, p).sources;
+  EXPECT_GT(thinned.thinned, prepared.mesh.n_faces() / 2);
+  EXPECT_EQ(thinned.fits + thinned.thinned, prepared.mesh.n_faces());
+  p.source_thinning = 0.0;
+  const SourceStatistics every = build_octree_control_space(prepared, p).sources;
+  EXPECT_EQ(every.thinned, 0u);
+  EXPECT_EQ(every.fits, prepared.mesh.n_faces());
+  for (double bad : {-0.5, 1.5, std::nan("")}) {
+    p.source_thinning = bad;
+    EXPECT_THROW(build_octree_control_space(prepared, p), InputError) << bad;
+  }
 }
 
 // The pipeline frees the prepared mesh before remeshing and measures against its reference's

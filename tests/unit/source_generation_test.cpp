@@ -13,6 +13,7 @@
 #include "acsmesh/input_error.hpp"
 #include "acsmesh/mesh_io.hpp"
 #include "acsmesh/metric_nonconformity.hpp"
+#include "acsmesh/octree_control_space.hpp"
 #include "acsmesh/t1_mesh_generator.hpp"
 #include "surface_meshes.hpp"
 
@@ -217,6 +218,65 @@ TEST(SourceGeneration, T1FaceSourcesMatchAnalyticMetric) {
   }
 }
 
+// A T1 mesh far finer than its sizes (γc = 1: edges ~1/40 of the smallest size). Thinning
+// fits a small share of its faces; the field built from the thinned sources is the one built
+// from a source per face, and the thinned sources are the same for one and two threads.
+TEST(SourceGeneration, ThinningOnAFineInputKeepsTheField) {
+  const PreparedMesh prepared =
+      prepare_mesh(generate_t1_mesh({.seed = 5, .target_vertices = 40000}));
+  const std::size_t faces = prepared.mesh.n_faces();
+  SourceGenerationOptions o = SourceGenerationOptions::for_diagonal(prepared.diagonal);
+  o.sizing.gamma_c = 1.0;
+  o.threads = 2;
+  o.thinning = 0.0;
+  const GeneratedSources every = generate_mesh_sources(prepared, o);
+  o.thinning = kDefaultSourceThinning;
+  const GeneratedSources thinned = generate_mesh_sources(prepared, o);
+  o.threads = 1;
+  const GeneratedSources thinned_one = generate_mesh_sources(prepared, o);
+  std::printf("T1 %zu faces: %zu fits without thinning, %zu with (%zu faces stood for)\n", faces,
+              every.stats.fits, thinned.stats.fits, thinned.stats.thinned);
+  EXPECT_EQ(every.stats.fits, faces);
+  EXPECT_EQ(every.stats.thinned, 0u);
+  EXPECT_LT(thinned.stats.fits, faces / 2);
+  EXPECT_EQ(thinned.stats.fits + thinned.stats.thinned, faces);
+
+  ASSERT_EQ(thinned_one.sources.size(), thinned.sources.size());
+  for (std::size_t i = 0; i < thinned.sources.size(); ++i) {
+    ASSERT_EQ(thinned_one.sources[i].position, thinned.sources[i].position) << i;
+    ASSERT_TRUE(thinned_one.sources[i].metric == thinned.sources[i].metric) << i;
+  }
+
+  ControlSpaceParameters cp;
+  cp.h_min = o.sizing.h_min;
+  cp.h_max = o.sizing.h_max;
+  OctreeControlSpace from_every(bounding_box(prepared.mesh), cp);
+  OctreeControlSpace from_thinned(bounding_box(prepared.mesh), cp);
+  from_every.build(every.sources, BuildMethod::kIntersection);
+  from_thinned.build(thinned.sources, BuildMethod::kIntersection);
+  std::vector<double> delta;
+  for (auto f : prepared.mesh.faces()) {
+    const Eigen::Vector3d c = face_centroid(prepared.mesh, f);
+    delta.push_back(nonconformity_length_form(from_every.metric_at(c), from_thinned.metric_at(c)));
+  }
+  std::printf("field at the face centres: delta_T median %.4f p95 %.4f max %.3f\n",
+              quantile(delta, 0.5), quantile(delta, 0.95), quantile(delta, 1.0));
+  EXPECT_LE(quantile(delta, 0.5), 0.01);
+  EXPECT_LE(quantile(delta, 0.95), 0.08);
+  EXPECT_LE(quantile(delta, 1.0), 0.3);
+}
+
+// Sizes about as long as the input's edges (γc = 0.15 on an ~8 000-face T1): no fit stands for
+// its neighbours, so every face keeps its fit and source.
+TEST(SourceGeneration, ThinningLeavesACoarseInputAlone) {
+  const PreparedMesh prepared =
+      prepare_mesh(generate_t1_mesh({.seed = 3, .target_vertices = 4000}));
+  const GeneratedSources g =
+      generate_mesh_sources(prepared, SourceGenerationOptions::for_diagonal(prepared.diagonal));
+  EXPECT_EQ(g.stats.thinned, 0u);
+  EXPECT_EQ(g.stats.fits, prepared.mesh.n_faces());
+}
+
 TEST(SourceGeneration, RejectsBadParameters) {
   PreparedMesh prepared = prepare_mesh(testing::icosphere(1.0, 1));
   SourceGenerationOptions o = SourceGenerationOptions::for_diagonal(prepared.diagonal);
@@ -228,6 +288,11 @@ TEST(SourceGeneration, RejectsBadParameters) {
   o = SourceGenerationOptions::for_diagonal(prepared.diagonal);
   o.neighbourhood.min_points = 3;
   EXPECT_THROW(generate_mesh_sources(prepared, o), InputError);
+  for (double thinning : {-0.1, 1.5, std::nan("")}) {
+    o = SourceGenerationOptions::for_diagonal(prepared.diagonal);
+    o.thinning = thinning;
+    EXPECT_THROW(generate_mesh_sources(prepared, o), InputError) << thinning;
+  }
 }
 
 }  // namespace

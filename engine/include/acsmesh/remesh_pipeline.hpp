@@ -49,6 +49,9 @@ struct PipelineParameters {
   double sharp_angle_degrees = 60.0;
   BuildMethod method = BuildMethod::kIntersection;
   ReuseMode reuse = ReuseMode::kFaceOnly;
+  // Source thinning on inputs much finer than their sizes (SourceGenerationOptions::thinning);
+  // 0 = a fit and a source for every face, as in the paper.
+  double source_thinning = kDefaultSourceThinning;
   // × D; 0 = off. When set, sizes are bounded by the chord error √(8·0.8·TOL·D/κ) along each
   // principal direction and the remesher's Hausdorff guard aims at 0.65·TOL·D (see above).
   double hausdorff = 0.0;

@@ -3,6 +3,8 @@
 // the surface curvature at the face centre (eq. 2–4), and chains of boundary or sharp edges of
 // a face with an accepted fit give the contour curvature (§4.1.4). Optionally one fit serves
 // neighbouring faces ("01", "012" of §4.1.3), guarded by checks that keep the metric accurate.
+// On an input much finer than its sizes, mode "0" thins its sources: a fit stands for the
+// nearby faces of its rings, which get none of their own.
 
 #include <array>
 #include <cstddef>
@@ -26,6 +28,10 @@ enum class ReuseMode { kFaceOnly = 0, kFirstRing = 1, kTwoRings = 2 };
 const char* to_string(ReuseMode mode);  // "0", "01", "012"
 std::optional<ReuseMode> reuse_mode_from_string(std::string_view text);
 
+// bunny_loop2 at --hausdorff 1e-3: 1.11 M fits -> 0.30 M, sources stage 1.65 -> 0.80 s, the
+// same distance to the input; inputs about as fine as their sizes keep nearly every fit.
+inline constexpr double kDefaultSourceThinning = 0.2;
+
 struct SourceGenerationOptions {
   CurvatureSizing sizing;  // absolute lengths (CurvatureSizing::for_diagonal(D) for defaults)
   NeighbourhoodOptions neighbourhood;
@@ -33,6 +39,13 @@ struct SourceGenerationOptions {
   // face centre) of the quadric (paper §4.1.1, the authors' tolerance 0.15).
   double acceptance = 0.15;
   ReuseMode reuse = ReuseMode::kFaceOnly;
+  // Source thinning on inputs much finer than their sizes (mode "0" only; docs/sources.md): a
+  // fit whose smaller size is at least 1/thinning times the mean distance of its points from the
+  // face centre also stands for the faces of its first two rings whose normals agree with it
+  // (reuse_normal_cos) and that have no feature edge (their contour sources need their fit). They
+  // get no fit and no source: theirs would lie within thinning × that size of this one. 0 = a fit
+  // and a source for every face (the paper's "0").
+  double thinning = kDefaultSourceThinning;
   // The checks a neighbour must pass to take a reused fit (see docs/sources.md).
   bool reuse_checks = true;
   double reuse_normal_cos = 0.999;  // fit normal vs the neighbour's face normal (~2.6°)
@@ -55,6 +68,7 @@ struct SourceStatistics {
   std::size_t face_sources = 0;
   std::size_t reused = 0;         // faces served by a neighbour's fit
   std::size_t reuse_refused = 0;  // reuse offers that failed the checks
+  std::size_t thinned = 0;        // faces a nearby fit stands for (no fit, no source)
   std::size_t contour_edges = 0;  // feature edges examined
   std::size_t contour_sources = 0;
   std::size_t contour_straight = 0;

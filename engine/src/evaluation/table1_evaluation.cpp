@@ -42,6 +42,7 @@ Table1Result evaluate_table1(const Table1Options& options) {
   // Sources: "0", "01", "012" from the mesh; "F" analytic at the same points as "0".
   SourceGenerationOptions so = SourceGenerationOptions::for_diagonal(d);
   so.reuse_checks = options.reuse_checks;
+  so.thinning = 0.0;  // the paper's "0": a fit for every face
   so.threads = options.threads;
   std::map<std::string, std::vector<MetricSource>> sets;
   for (ReuseMode mode : {ReuseMode::kFaceOnly, ReuseMode::kFirstRing, ReuseMode::kTwoRings}) {

@@ -126,6 +126,8 @@ void PipelineParameters::validate() const {
   if (!finite_in(sharp_angle_degrees, 0.0, 180.0))
     bad_parameter("sharp_angle", "must be in [0, 180] degrees");
   if (!finite_in(hausdorff, 0.0, 1.0)) bad_parameter("hausdorff", "must be in [0, 1] × D");
+  if (!finite_in(source_thinning, 0.0, 1.0))
+    bad_parameter("source_thinning", "must be in [0, 1] (0 = off)");
   if (method != BuildMethod::kIntersection && method != BuildMethod::kAverage)
     bad_parameter("method", "must be INT or AVE");
   if (threads < 0 || threads > 1024) bad_parameter("threads", "must be in [0, 1024]");
@@ -166,6 +168,7 @@ BuiltControlSpace build_octree_control_space(const PreparedMesh& prepared,
   so.sizing.chord_tolerance = kChordToleranceShare * p.hausdorff * d;
   so.neighbourhood.layers = p.layers;
   so.reuse = p.reuse;
+  so.thinning = p.source_thinning;
   so.threads = p.threads;
   ControlSpaceParameters cp;
   cp.h_min = so.sizing.h_min;

@@ -56,6 +56,7 @@ void validate(const SourceGenerationOptions& o) {
   if (o.neighbourhood.max_layers < o.neighbourhood.layers || o.neighbourhood.max_layers > 32)
     bad("max_layers", "must be in [layers, 32]");
   if (!(o.acceptance > 0) || !std::isfinite(o.acceptance)) bad("acceptance", "must be > 0");
+  if (!(o.thinning >= 0 && o.thinning <= 1)) bad("thinning", "must be in [0, 1] (0 = off)");
   if (!(o.reuse_normal_cos >= -1 && o.reuse_normal_cos <= 1))
     bad("reuse_normal_cos", "must be in [-1, 1]");
   if (o.contour_edges_each_side < 1 || o.contour_edges_each_side > 64)
@@ -78,6 +79,29 @@ class FaceWorker {
     gatherer_.gather(f, options_.neighbourhood, nb_);
     tolerance = options_.acceptance * nb_.average_radius;
     return QuadricFit::fit(nb_.points, nb_.centre, face_normal(f), tolerance);
+  }
+
+  // The fit's normal over face g agrees with g's own normal.
+  bool normal_agrees(const QuadricFit& q, OpenMesh::FaceHandle g) const {
+    const Eigen::Vector3d centre = face_centroid(prepared_.mesh, g);
+    return q.curvatures_at(centre).normal.dot(face_normal(g)) >= options_.reuse_normal_cos;
+  }
+
+  // A face along a boundary or sharp edge keeps its own fit: its contour sources come from it.
+  bool on_feature(OpenMesh::FaceHandle g) const {
+    const PolyMesh& mesh = prepared_.mesh;
+    for (auto h : mesh.fh_range(g)) {
+      if (prepared_.is_feature_edge(mesh.edge_handle(h))) return true;
+    }
+    return false;
+  }
+
+  // Whether the fit just made for a face (its neighbourhood still in the worker) stands for its
+  // neighbours under source thinning: its points lie within `thinning` of its smaller size.
+  bool fit_stands_for_rings(const PrincipalCurvatures& pc) const {
+    if (!(options_.thinning > 0)) return false;
+    const Eigen::Vector3d h = curvature_sizes(pc.k1, pc.k2, options_.sizing);
+    return nb_.average_radius <= options_.thinning * std::min(h(0), h(1));
   }
 
   Eigen::Vector3d face_normal(OpenMesh::FaceHandle f) const {
@@ -193,14 +217,17 @@ void add_stats(SourceStatistics& total, const SourceStatistics& part) {
   total.contour_sources += part.contour_sources;
   total.contour_straight += part.contour_straight;
   total.contour_failed += part.contour_failed;
+  total.reused += part.reused;
+  total.reuse_refused += part.reuse_refused;
+  total.thinned += part.thinned;
 }
 
-// Mode "0": every face fits on its own, so chunks of faces are fitted in parallel (a TBB
-// pipeline) and handed to `consume` in face order as they complete: a sequential consumer (the
-// control space's INT insertion) runs beside the fits of later chunks, and the result does not
-// depend on the thread count. Face sources come in face order, then the contour sources chunk
-// by chunk. A bounded number of chunks is in flight, so a consumer that does not keep the
-// sources never holds them all. `curvatures`, when given, gets each face's curvature by index.
+// Mode "0": every face fits on its own, or with thinning is stood for by an earlier face of its
+// chunk, so chunks of faces are fitted in parallel (a TBB pipeline) and handed to `consume` in
+// face order as they complete: a sequential consumer (the control space's INT insertion) runs
+// beside the fits of later chunks, and the result does not depend on the thread count. Face
+// sources come in face order, then the contour sources chunk by chunk. A bounded number of
+// chunks is in flight, so a consumer that does not keep the sources never holds them all. `curvatures`, when given, gets each face's curvature by index.
 void stream_face_only(const PreparedMesh& prepared, const SourceGenerationOptions& options,
                       const SourceConsumer& consume, SourceStatistics& stats,
                       std::vector<FaceCurvature>* curvatures) {
@@ -217,7 +244,12 @@ void stream_face_only(const PreparedMesh& prepared, const SourceGenerationOption
   auto fit_chunk = [&](std::size_t c) {
     auto piece = std::make_shared<Piece>();
     FaceWorker& worker = workers.local();
-    for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
+    const std::size_t begin = c * kChunk, end = std::min(n, (c + 1) * kChunk);
+    // Thinning stays within the chunk, so chunks are independent and the result does not
+    // depend on the thread count: a face stood for by an earlier one of its chunk is skipped.
+    std::vector<char> stood_for(options.thinning > 0 ? end - begin : 0, 0);
+    for (std::size_t i = begin; i < end; ++i) {
+      if (!stood_for.empty() && stood_for[i - begin]) continue;
       OpenMesh::FaceHandle f(static_cast<int>(i));
       double tolerance = 0.0;
       QuadricFit q = worker.fit(f, tolerance);
@@ -231,6 +263,17 @@ void stream_face_only(const PreparedMesh& prepared, const SourceGenerationOption
       if (curvatures) (*curvatures)[i] = fc;
       if (options.contour_sources) {
         worker.contour_sources(q, tolerance, f, piece->contours, piece->stats);
+      }
+      if (stood_for.empty() || !worker.fit_stands_for_rings(fc.curvatures)) continue;
+      const FaceNeighbourhood& nb = worker.neighbourhood();
+      const int last_ring = std::min<int>(2, static_cast<int>(nb.ring_start.size()) - 2);
+      for (int k = nb.ring_start[1]; k < nb.ring_start[last_ring + 1]; ++k) {
+        const auto g = static_cast<std::size_t>(nb.faces[k]);
+        if (g <= i || g >= end || stood_for[g - begin]) continue;
+        const OpenMesh::FaceHandle face_g(nb.faces[k]);
+        if (worker.on_feature(face_g) || !worker.normal_agrees(q, face_g)) continue;
+        stood_for[g - begin] = 1;
+        ++piece->stats.thinned;
       }
     }
     return piece;
@@ -311,11 +354,7 @@ void generate_with_reuse(const PreparedMesh& prepared, const SourceGenerationOpt
             break;
           }
         }
-        // The fit's normal over g agrees with g's own normal.
-        const Eigen::Vector3d centre = face_centroid(mesh, g);
-        const bool normal_ok =
-            q.curvatures_at(centre).normal.dot(worker.face_normal(g)) >= options.reuse_normal_cos;
-        if (!interior || !normal_ok) {
+        if (!interior || !worker.normal_agrees(q, g)) {
           ++stats.reuse_refused;
           continue;
         }
