@@ -15,6 +15,7 @@
 #include "acsmesh/metric_nonconformity.hpp"
 #include "acsmesh/octree_control_space.hpp"
 #include "acsmesh/t1_mesh_generator.hpp"
+#include "remesh_test_support.hpp"
 #include "surface_meshes.hpp"
 
 namespace acsmesh {
@@ -277,6 +278,68 @@ TEST(SourceGeneration, ThinningLeavesACoarseInputAlone) {
   EXPECT_EQ(g.stats.fits, prepared.mesh.n_faces());
 }
 
+// A 1 × 1 plate of 60 × 60 cells rippled `amplitude` high with a wavelength of 4 cells.
+PolygonSoup rippled_plate(double amplitude) {
+  constexpr int n = 60;
+  PolygonSoup soup = testing::flat_grid_plate(n, 1.0 / n);
+  const double k = 2 * M_PI * n / 4.0;
+  for (auto& p : soup.points) p.z() = amplitude * std::sin(k * p.x()) * std::sin(k * p.y());
+  return soup;
+}
+
+struct RippleSources {
+  GeneratedSources tolerant, paper;  // with and without tolerance-scale fits
+};
+
+RippleSources ripple_sources(double amplitude, double chord_tolerance) {
+  const PreparedMesh prepared = prepare_mesh(rippled_plate(amplitude));
+  SourceGenerationOptions o = SourceGenerationOptions::for_diagonal(prepared.diagonal);
+  o.sizing.gamma_c = 1.0;
+  o.sizing.chord_tolerance = chord_tolerance;
+  o.thinning = 0.0;  // a source per face on both sides
+  RippleSources r;
+  r.tolerant = generate_mesh_sources(prepared, o);
+  o.wide_fit_layers = 0;
+  r.paper = generate_mesh_sources(prepared, o);
+  return r;
+}
+
+double median_smallest_size(const GeneratedSources& g) {
+  std::vector<double> h;
+  for (const auto& s : g.sources) {
+    if (s.origin == SourceOrigin::kFaceCurvature) h.push_back(s.metric.sizes().minCoeff());
+  }
+  return quantile(h, 0.5);
+}
+
+// A ripple 1e-4 high under a chord tolerance of 1e-3: a few rings see its curvature (~0.9)
+// and ask for small sizes that no distance calls for; the quadrics over 4 rings pass within
+// half the tolerance and ask for larger ones.
+TEST(SourceGeneration, TolerantFitsLookPastARippleBelowTheTolerance) {
+  const RippleSources r = ripple_sources(1e-4, 1e-3);
+  const double tolerant = median_smallest_size(r.tolerant), paper = median_smallest_size(r.paper);
+  std::printf("ripple 1e-4: %zu of %zu fits wide; median smallest size %.4f (paper's rings %.4f)\n",
+              r.tolerant.stats.wide_fits, r.tolerant.stats.fits, tolerant, paper);
+  EXPECT_GT(r.tolerant.stats.wide_fits, r.tolerant.stats.fits / 2);
+  EXPECT_EQ(r.paper.stats.wide_fits, 0u);
+  EXPECT_GT(tolerant, 1.5 * paper);
+}
+
+// A ripple 2e-3 high is twice the tolerance: the paper's fits take it, no wider quadric passes,
+// and the sources are the paper's, bit for bit. Without a chord tolerance the wider fits are off.
+TEST(SourceGeneration, TolerantFitsKeepARippleAboveTheTolerance) {
+  for (double tolerance : {1e-3, 0.0}) {
+    const RippleSources r = ripple_sources(2e-3, tolerance);
+    EXPECT_EQ(r.tolerant.stats.accepted_fits, r.tolerant.stats.fits) << tolerance;
+    EXPECT_EQ(r.tolerant.stats.wide_fits, 0u) << tolerance;
+    ASSERT_EQ(r.tolerant.sources.size(), r.paper.sources.size()) << tolerance;
+    for (std::size_t i = 0; i < r.paper.sources.size(); ++i) {
+      ASSERT_EQ(r.tolerant.sources[i].position, r.paper.sources[i].position) << i;
+      ASSERT_TRUE(r.tolerant.sources[i].metric == r.paper.sources[i].metric) << i;
+    }
+  }
+}
+
 TEST(SourceGeneration, RejectsBadParameters) {
   PreparedMesh prepared = prepare_mesh(testing::icosphere(1.0, 1));
   SourceGenerationOptions o = SourceGenerationOptions::for_diagonal(prepared.diagonal);
@@ -292,6 +355,14 @@ TEST(SourceGeneration, RejectsBadParameters) {
     o = SourceGenerationOptions::for_diagonal(prepared.diagonal);
     o.thinning = thinning;
     EXPECT_THROW(generate_mesh_sources(prepared, o), InputError) << thinning;
+    o = SourceGenerationOptions::for_diagonal(prepared.diagonal);
+    o.wide_fit_share = thinning;
+    EXPECT_THROW(generate_mesh_sources(prepared, o), InputError) << thinning;
+  }
+  for (int layers : {-1, 33}) {
+    o = SourceGenerationOptions::for_diagonal(prepared.diagonal);
+    o.wide_fit_layers = layers;
+    EXPECT_THROW(generate_mesh_sources(prepared, o), InputError) << layers;
   }
 }
 

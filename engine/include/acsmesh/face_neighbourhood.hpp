@@ -37,8 +37,15 @@ class NeighbourhoodGatherer {
   explicit NeighbourhoodGatherer(const PreparedMesh& prepared);
   void gather(OpenMesh::FaceHandle face, const NeighbourhoodOptions& options,
               FaceNeighbourhood& out);
+  // Adds rings to the neighbourhood the last gather() filled, out to `layers` in all (within
+  // options.max_layers); no other gather may have run since.
+  void extend(int layers, const NeighbourhoodOptions& options, FaceNeighbourhood& out);
 
  private:
+  void take_face(OpenMesh::FaceHandle f, const NeighbourhoodOptions& options,
+                 FaceNeighbourhood& out);
+  void grow(int target_layers, const NeighbourhoodOptions& options, FaceNeighbourhood& out);
+
   const PreparedMesh& prepared_;
   std::vector<std::uint32_t> face_mark_, vertex_mark_;
   std::uint32_t stamp_ = 0;

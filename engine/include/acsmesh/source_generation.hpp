@@ -46,6 +46,12 @@ struct SourceGenerationOptions {
   // get no fit and no source: theirs would lie within thinning × that size of this one. 0 = a fit
   // and a source for every face (the paper's "0").
   double thinning = kDefaultSourceThinning;
+  // Tolerance-scale fits, with a chord tolerance only (docs/sources.md): a face whose quadric
+  // over wide_fit_layers rings passes every point within wide_fit_share × the chord tolerance
+  // takes its curvature from that wider fit, else from the paper's `layers` rings. bunny_loop2
+  // at 1e-3: 34 154 -> 29 594 triangles at the same distance. 0 (either) = off.
+  int wide_fit_layers = 4;
+  double wide_fit_share = 0.5;
   // The checks a neighbour must pass to take a reused fit (see docs/sources.md).
   bool reuse_checks = true;
   double reuse_normal_cos = 0.999;  // fit normal vs the neighbour's face normal (~2.6°)
@@ -69,6 +75,7 @@ struct SourceStatistics {
   std::size_t reused = 0;         // faces served by a neighbour's fit
   std::size_t reuse_refused = 0;  // reuse offers that failed the checks
   std::size_t thinned = 0;        // faces a nearby fit stands for (no fit, no source)
+  std::size_t wide_fits = 0;      // accepted fits that took the wider rings
   std::size_t contour_edges = 0;  // feature edges examined
   std::size_t contour_sources = 0;
   std::size_t contour_straight = 0;

@@ -21,7 +21,6 @@ NeighbourhoodGatherer::NeighbourhoodGatherer(const PreparedMesh& prepared)
 
 void NeighbourhoodGatherer::gather(OpenMesh::FaceHandle face, const NeighbourhoodOptions& options,
                                    FaceNeighbourhood& out) {
-  const PolyMesh& mesh = prepared_.mesh;
   if (++stamp_ == 0) {  // wrapped: clear the marks once every 2^32 gathers
     std::fill(face_mark_.begin(), face_mark_.end(), 0);
     std::fill(vertex_mark_.begin(), vertex_mark_.end(), 0);
@@ -30,28 +29,40 @@ void NeighbourhoodGatherer::gather(OpenMesh::FaceHandle face, const Neighbourhoo
   out.points.clear();
   out.faces.clear();
   out.ring_start.assign(1, 0);
-  out.centre = face_centroid(mesh, face);
+  out.centre = face_centroid(prepared_.mesh, face);
   out.layers_used = 0;
 
-  auto take_face = [&](OpenMesh::FaceHandle f) {
-    face_mark_[f.idx()] = stamp_;
-    out.faces.push_back(f.idx());
-    for (auto v : mesh.fv_range(f)) {
-      if (vertex_mark_[v.idx()] != stamp_) {
-        vertex_mark_[v.idx()] = stamp_;
-        out.points.push_back(to_eigen(mesh.point(v)));
-      }
-    }
-    if (options.add_face_centroids) {
-      out.points.push_back(face_centroid(mesh, f));
-    }
-  };
-
-  take_face(face);
+  take_face(face, options, out);
   out.ring_start.push_back(static_cast<int>(out.faces.size()));
-  std::size_t ring_begin = 0;
-  const int target_layers = std::max(0, options.layers);
-  for (int layer = 1; layer <= options.max_layers; ++layer) {
+  grow(std::max(0, options.layers), options, out);
+}
+
+void NeighbourhoodGatherer::extend(int layers, const NeighbourhoodOptions& options,
+                                   FaceNeighbourhood& out) {
+  if (layers <= out.layers_used || out.faces.empty()) return;
+  grow(layers, options, out);
+}
+
+void NeighbourhoodGatherer::take_face(OpenMesh::FaceHandle f, const NeighbourhoodOptions& options,
+                                      FaceNeighbourhood& out) {
+  const PolyMesh& mesh = prepared_.mesh;
+  face_mark_[f.idx()] = stamp_;
+  out.faces.push_back(f.idx());
+  for (auto v : mesh.fv_range(f)) {
+    if (vertex_mark_[v.idx()] != stamp_) {
+      vertex_mark_[v.idx()] = stamp_;
+      out.points.push_back(to_eigen(mesh.point(v)));
+    }
+  }
+  if (options.add_face_centroids) out.points.push_back(face_centroid(mesh, f));
+}
+
+void NeighbourhoodGatherer::grow(int target_layers, const NeighbourhoodOptions& options,
+                                 FaceNeighbourhood& out) {
+  const PolyMesh& mesh = prepared_.mesh;
+  // The outermost ring gathered so far is where the next one starts.
+  std::size_t ring_begin = static_cast<std::size_t>(out.ring_start[out.ring_start.size() - 2]);
+  for (int layer = out.layers_used + 1; layer <= options.max_layers; ++layer) {
     const bool need_more = static_cast<int>(out.points.size()) < options.min_points;
     if (layer > target_layers && !need_more) break;
     std::size_t ring_end = out.faces.size();
@@ -60,7 +71,7 @@ void NeighbourhoodGatherer::gather(OpenMesh::FaceHandle face, const Neighbourhoo
       for (auto h : mesh.fh_range(f)) {
         if (prepared_.is_feature_edge(mesh.edge_handle(h))) continue;
         OpenMesh::FaceHandle g = mesh.opposite_face_handle(h);
-        if (g.is_valid() && face_mark_[g.idx()] != stamp_) take_face(g);
+        if (g.is_valid() && face_mark_[g.idx()] != stamp_) take_face(g, options, out);
       }
     }
     if (out.faces.size() == ring_end) break;  // nothing new is reachable

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -57,6 +58,10 @@ void validate(const SourceGenerationOptions& o) {
     bad("max_layers", "must be in [layers, 32]");
   if (!(o.acceptance > 0) || !std::isfinite(o.acceptance)) bad("acceptance", "must be > 0");
   if (!(o.thinning >= 0 && o.thinning <= 1)) bad("thinning", "must be in [0, 1] (0 = off)");
+  if (o.wide_fit_layers < 0 || o.wide_fit_layers > 32)
+    bad("wide_fit_layers", "must be in [0, 32] (0 = off)");
+  if (!(o.wide_fit_share >= 0 && o.wide_fit_share <= 1))
+    bad("wide_fit_share", "must be in [0, 1] (0 = off)");
   if (!(o.reuse_normal_cos >= -1 && o.reuse_normal_cos <= 1))
     bad("reuse_normal_cos", "must be in [-1, 1]");
   if (o.contour_edges_each_side < 1 || o.contour_edges_each_side > 64)
@@ -78,8 +83,27 @@ class FaceWorker {
   QuadricFit fit(OpenMesh::FaceHandle f, double& tolerance) {
     gatherer_.gather(f, options_.neighbourhood, nb_);
     tolerance = options_.acceptance * nb_.average_radius;
-    return QuadricFit::fit(nb_.points, nb_.centre, face_normal(f), tolerance);
+    QuadricFit q = QuadricFit::fit(nb_.points, nb_.centre, face_normal(f), tolerance);
+    paper_radius_ = nb_.average_radius;
+    const double wide_tolerance = options_.wide_fit_share * options_.sizing.chord_tolerance;
+    if (!q.ok() || options_.wide_fit_layers <= nb_.layers_used || !(wide_tolerance > 0)) return q;
+    // Tolerance-scale fit: when a quadric over more rings passes every point within a share of
+    // the chord tolerance, the surface's undulation at the paper's few rings is below what the
+    // sizes must resolve, and the wider curvature is the one an element spanning it sees.
+    const Narrow narrow{nb_.points.size(), nb_.faces.size(), nb_.ring_start.size(), nb_.layers_used,
+                        nb_.average_radius};
+    gatherer_.extend(options_.wide_fit_layers, options_.neighbourhood, nb_);
+    QuadricFit wide = QuadricFit::fit(nb_.points, nb_.centre, face_normal(f), wide_tolerance);
+    if (wide.ok()) {
+      // `tolerance` stays the paper's: contour chains are judged as before.
+      ++wide_fits_;
+      return wide;
+    }
+    narrow.restore(nb_);  // reuse and thinning offer the rings of the fit they use
+    return q;
   }
+
+  std::size_t take_wide_fits() { return std::exchange(wide_fits_, 0); }
 
   // The fit's normal over face g agrees with g's own normal.
   bool normal_agrees(const QuadricFit& q, OpenMesh::FaceHandle g) const {
@@ -96,12 +120,12 @@ class FaceWorker {
     return false;
   }
 
-  // Whether the fit just made for a face (its neighbourhood still in the worker) stands for its
-  // neighbours under source thinning: its points lie within `thinning` of its smaller size.
+  // Whether the fit just made for a face stands for its neighbours under source thinning: the
+  // points of the paper's rings around it lie within `thinning` of its smaller size.
   bool fit_stands_for_rings(const PrincipalCurvatures& pc) const {
     if (!(options_.thinning > 0)) return false;
     const Eigen::Vector3d h = curvature_sizes(pc.k1, pc.k2, options_.sizing);
-    return nb_.average_radius <= options_.thinning * std::min(h(0), h(1));
+    return paper_radius_ <= options_.thinning * std::min(h(0), h(1));
   }
 
   Eigen::Vector3d face_normal(OpenMesh::FaceHandle f) const {
@@ -192,9 +216,25 @@ class FaceWorker {
     return src;
   }
 
+  // The paper's neighbourhood, kept while a wider one is tried.
+  struct Narrow {
+    std::size_t points, faces, rings;
+    int layers_used;
+    double average_radius;
+    void restore(FaceNeighbourhood& nb) const {
+      nb.points.resize(points);
+      nb.faces.resize(faces);
+      nb.ring_start.resize(rings);
+      nb.layers_used = layers_used;
+      nb.average_radius = average_radius;
+    }
+  };
+
   const PreparedMesh& prepared_;
   const SourceGenerationOptions& options_;
   NeighbourhoodGatherer gatherer_;
+  std::size_t wide_fits_ = 0;
+  double paper_radius_ = 0.0;  // mean point distance over the paper's rings, last fit
   FaceNeighbourhood nb_;
   std::vector<Eigen::Vector3d> raw_, chain_;
 };
@@ -220,6 +260,7 @@ void add_stats(SourceStatistics& total, const SourceStatistics& part) {
   total.reused += part.reused;
   total.reuse_refused += part.reuse_refused;
   total.thinned += part.thinned;
+  total.wide_fits += part.wide_fits;
 }
 
 // Mode "0": every face fits on its own, or with thinning is stood for by an earlier face of its
@@ -227,7 +268,8 @@ void add_stats(SourceStatistics& total, const SourceStatistics& part) {
 // face order as they complete: a sequential consumer (the control space's INT insertion) runs
 // beside the fits of later chunks, and the result does not depend on the thread count. Face
 // sources come in face order, then the contour sources chunk by chunk. A bounded number of
-// chunks is in flight, so a consumer that does not keep the sources never holds them all. `curvatures`, when given, gets each face's curvature by index.
+// chunks is in flight, so a consumer that does not keep the sources never holds them all.
+// `curvatures`, when given, gets each face's curvature by index.
 void stream_face_only(const PreparedMesh& prepared, const SourceGenerationOptions& options,
                       const SourceConsumer& consume, SourceStatistics& stats,
                       std::vector<FaceCurvature>* curvatures) {
@@ -254,6 +296,7 @@ void stream_face_only(const PreparedMesh& prepared, const SourceGenerationOption
       double tolerance = 0.0;
       QuadricFit q = worker.fit(f, tolerance);
       count_fit(q, piece->stats);
+      piece->stats.wide_fits += worker.take_wide_fits();
       if (!q.ok()) continue;
       MetricSource source;
       FaceCurvature fc;
@@ -331,6 +374,7 @@ void generate_with_reuse(const PreparedMesh& prepared, const SourceGenerationOpt
     double tolerance = 0.0;
     QuadricFit q = worker.fit(f, tolerance);
     count_fit(q, stats);
+    stats.wide_fits += worker.take_wide_fits();
     if (!q.ok() || !serve(q, tolerance, f)) continue;
     const FaceNeighbourhood& nb = worker.neighbourhood();
     const int last_ring = std::min<int>(rings, static_cast<int>(nb.ring_start.size()) - 2);
