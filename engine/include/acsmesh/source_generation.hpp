@@ -28,7 +28,7 @@ enum class ReuseMode { kFaceOnly = 0, kFirstRing = 1, kTwoRings = 2 };
 const char* to_string(ReuseMode mode);  // "0", "01", "012"
 std::optional<ReuseMode> reuse_mode_from_string(std::string_view text);
 
-// bunny_loop2 at --hausdorff 1e-3: 1.11 M fits -> 0.30 M, sources stage 1.65 -> 0.80 s, the
+// bunny_loop2 at --hausdorff 1e-3: 1.11 M fits -> 0.30 M, sources stage 1.57-1.60 -> 0.69 s, the
 // same distance to the input; inputs about as fine as their sizes keep nearly every fit.
 inline constexpr double kDefaultSourceThinning = 0.2;
 
@@ -49,7 +49,7 @@ struct SourceGenerationOptions {
   // Tolerance-scale fits, with a chord tolerance only (docs/sources.md): a face whose quadric
   // over wide_fit_layers rings passes every point within wide_fit_share × the chord tolerance
   // takes its curvature from that wider fit, else from the paper's `layers` rings. bunny_loop2
-  // at 1e-3: 34 154 -> 29 594 triangles at the same distance. 0 (either) = off.
+  // at 1e-3: 34 154 -> 29 166 triangles at the same distance. 0 (either) = off.
   int wide_fit_layers = 4;
   double wide_fit_share = 0.5;
   // The checks a neighbour must pass to take a reused fit (see docs/sources.md).

@@ -90,8 +90,8 @@ class FaceWorker {
     // Tolerance-scale fit: when a quadric over more rings passes every point within a share of
     // the chord tolerance, the surface's undulation at the paper's few rings is below what the
     // sizes must resolve, and the wider curvature is the one an element spanning it sees.
-    const Narrow narrow{nb_.points.size(), nb_.faces.size(), nb_.ring_start.size(), nb_.layers_used,
-                        nb_.average_radius};
+    const Narrow narrow{nb_.points.size(), nb_.faces.size(), nb_.ring_start.size(),
+                        nb_.layers_used};
     gatherer_.extend(options_.wide_fit_layers, options_.neighbourhood, nb_);
     QuadricFit wide = QuadricFit::fit(nb_.points, nb_.centre, face_normal(f), wide_tolerance);
     if (wide.ok()) {
@@ -99,7 +99,7 @@ class FaceWorker {
       ++wide_fits_;
       return wide;
     }
-    narrow.restore(nb_);  // reuse and thinning offer the rings of the fit they use
+    narrow.restore(nb_, paper_radius_);  // reuse and thinning offer the rings of the fit used
     return q;
   }
 
@@ -108,7 +108,7 @@ class FaceWorker {
   // The fit's normal over face g agrees with g's own normal.
   bool normal_agrees(const QuadricFit& q, OpenMesh::FaceHandle g) const {
     const Eigen::Vector3d centre = face_centroid(prepared_.mesh, g);
-    return q.curvatures_at(centre).normal.dot(face_normal(g)) >= options_.reuse_normal_cos;
+    return q.normal_at(centre).dot(face_normal(g)) >= options_.reuse_normal_cos;
   }
 
   // A face along a boundary or sharp edge keeps its own fit: its contour sources come from it.
@@ -216,12 +216,11 @@ class FaceWorker {
     return src;
   }
 
-  // The paper's neighbourhood, kept while a wider one is tried.
+  // The extent of the paper's neighbourhood, kept while a wider one is tried.
   struct Narrow {
     std::size_t points, faces, rings;
     int layers_used;
-    double average_radius;
-    void restore(FaceNeighbourhood& nb) const {
+    void restore(FaceNeighbourhood& nb, double average_radius) const {
       nb.points.resize(points);
       nb.faces.resize(faces);
       nb.ring_start.resize(rings);
