@@ -161,14 +161,18 @@ bool collapse_topology_allows(const RemeshState& s, OpenMesh::HalfedgeHandle h) 
 void collapse_edge(RemeshState& s, OpenMesh::HalfedgeHandle h) {
   TriMesh& m = s.mesh;
   // The two edges of each removed triangle merge into one: keep the feature data of either.
-  const auto v0 = m.from_vertex_handle(h), v1 = m.to_vertex_handle(h);
+  const auto v1 = m.to_vertex_handle(h);
   std::array<std::pair<OpenMesh::VertexHandle, EdgeData>, 2> merged;
   int n_merged = 0;
   for (auto hh : {h, m.opposite_halfedge_handle(h)}) {
     if (m.is_boundary(hh)) continue;
-    const auto opp = m.to_vertex_handle(m.next_halfedge_handle(hh));
-    const auto e0 = m.edge_handle(m.find_halfedge(v0, opp));
-    const auto e1 = m.edge_handle(m.find_halfedge(v1, opp));
+    // The triangle's other two edges: v1-opp and opp-v0 for h (v0 -> v1), v0-opp and opp-v1
+    // for its opposite (read off the triangle, no search around v0 and v1).
+    const auto next = m.next_halfedge_handle(hh);
+    const auto after = m.next_halfedge_handle(next);
+    const auto opp = m.to_vertex_handle(next);
+    const auto e0 = m.edge_handle(hh == h ? after : next);
+    const auto e1 = m.edge_handle(hh == h ? next : after);
     merged[n_merged++] = std::make_pair(opp, s.is_feature(e1) ? s.ed(e1) : s.ed(e0));
   }
   s.stamps.tick();
