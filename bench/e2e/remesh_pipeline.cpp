@@ -65,6 +65,8 @@ int main(int argc, char** argv) {
                  "γc (0 = the pipeline's default: 0.15, or 1 with --hausdorff)");
   app.add_option("--layers", p.layers, "Rings of faces in each quadric fit (default 2)");
   app.add_option("--threads", p.threads, "Worker threads (0 = all)");
+  app.add_option("--source-thinning", p.source_thinning,
+                 "Share of a fit's size within which it stands for later faces (0 = off)");
   app.add_option("--samples", p.quality.hausdorff_samples, "Hausdorff samples per side");
   CLI11_PARSE(app, argc, argv);
 
@@ -95,6 +97,9 @@ int main(int argc, char** argv) {
   std::printf(
       "  output %zu triangles, %.0f triangles/s; Hausdorff %.3f %% of D (%zu + %zu samples)\n",
       triangles, triangles / pipeline, 100.0 * q.hausdorff, q.samples_forward, q.samples_backward);
+  const auto& ss = out.sources;
+  std::printf("  sources: %zu faces, %zu fits (%zu wide), %zu thinned, %zu face + %zu contour\n",
+              ss.faces, ss.fits, ss.wide_fits, ss.thinned, ss.face_sources, ss.contour_sources);
   // Quality and operator figures, so that a speed change can be checked for the same result.
   const auto& rs = out.outcome.result.stats;
   std::printf(

@@ -85,6 +85,11 @@ TEST(RemeshPipeline, TheReportIsTheOneAgainstTheTriangulatedInput) {
   p.hausdorff = 2e-3;
   p.quality.hausdorff_samples = 50000;
   const PipelineOutput out = run_remesh_pipeline(soup, p);
+  // The source stage's statistics come with the output (bench_remesh_pipeline prints them).
+  EXPECT_EQ(out.sources.faces, out.input.faces);
+  EXPECT_EQ(out.sources.fits + out.sources.thinned, out.input.faces);
+  EXPECT_GT(out.sources.face_sources, 0u);
+  EXPECT_LE(out.sources.face_sources, out.sources.accepted_fits);
 
   PrepOptions po;
   po.sharp_angle_degrees = p.sharp_angle_degrees;

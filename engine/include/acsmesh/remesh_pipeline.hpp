@@ -99,6 +99,7 @@ struct InputSummary {
 struct PipelineOutput {
   InputSummary input;
   std::unique_ptr<ControlSpace> control_space;
+  SourceStatistics sources;  // what the source stage measured
   RemeshOutcome outcome;
 };
 
@@ -118,7 +119,8 @@ BuiltControlSpace build_octree_control_space(const PreparedMesh& prepared,
 
 std::unique_ptr<ControlSpace> build_control_space(
     const PreparedMesh& prepared, const PipelineParameters& parameters,
-    std::vector<std::pair<std::string, double>>* stage_seconds = nullptr);
+    std::vector<std::pair<std::string, double>>* stage_seconds = nullptr,
+    SourceStatistics* sources = nullptr);
 
 // The stages after the control space: triangulate, reference geometry, remesh, quality.
 RemeshOutcome remesh_with_control_space(const PreparedMesh& prepared,

@@ -196,8 +196,10 @@ BuiltControlSpace build_octree_control_space(const PreparedMesh& prepared,
 
 std::unique_ptr<ControlSpace> build_control_space(const PreparedMesh& prepared,
                                                   const PipelineParameters& p,
-                                                  StageTimes* stage_seconds) {
+                                                  StageTimes* stage_seconds,
+                                                  SourceStatistics* sources) {
   BuiltControlSpace built = build_octree_control_space(prepared, p);
+  if (sources) *sources = built.sources;
   if (stage_seconds) {
     stage_seconds->emplace_back(to_string(PipelineStage::kSources), built.sources.seconds);
     stage_seconds->emplace_back(to_string(PipelineStage::kControlSpace), built.build_seconds);
@@ -298,7 +300,7 @@ PipelineOutput run_remesh_pipeline(PolygonSoup soup, const PipelineParameters& p
   // are mapped anew beside them: on bunny_loop2 ~110 MB, the sources and control-space stages'
   // peak 344 -> 253 MB once they are handed back.
   release_free_heap_pages();
-  out.control_space = build_control_space(*prepared, p, &times);
+  out.control_space = build_control_space(*prepared, p, &times, &out.sources);
   out.outcome = remesh_stages(
       *prepared, [&] { prepared.reset(); }, *out.control_space, p, progress);
   StageTimes& later = out.outcome.quality.stage_seconds;
