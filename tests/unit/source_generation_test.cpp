@@ -291,12 +291,14 @@ struct RippleSources {
   GeneratedSources tolerant, paper;  // with and without tolerance-scale fits
 };
 
-RippleSources ripple_sources(double amplitude, double chord_tolerance) {
+RippleSources ripple_sources(double amplitude, double chord_tolerance,
+                             ReuseMode reuse = ReuseMode::kFaceOnly) {
   const PreparedMesh prepared = prepare_mesh(rippled_plate(amplitude));
   SourceGenerationOptions o = SourceGenerationOptions::for_diagonal(prepared.diagonal);
   o.sizing.gamma_c = 1.0;
   o.sizing.chord_tolerance = chord_tolerance;
   o.thinning = 0.0;  // a source per face on both sides
+  o.reuse = reuse;
   RippleSources r;
   r.tolerant = generate_mesh_sources(prepared, o);
   o.wide_fit_layers = 0;
@@ -337,6 +339,35 @@ TEST(SourceGeneration, TolerantFitsKeepARippleAboveTheTolerance) {
       ASSERT_EQ(r.tolerant.sources[i].position, r.paper.sources[i].position) << i;
       ASSERT_TRUE(r.tolerant.sources[i].metric == r.paper.sources[i].metric) << i;
     }
+  }
+}
+
+// The reuse modes with tolerance-scale fits. A wide fit is offered to the same rings as the
+// paper's ("012": two), but its interior check counts the faces of all four rings as fitted, so
+// a ring-2 face whose outer neighbours only the wide fit reached is served too: it lies well
+// inside a quadric that passes every point within half the tolerance. The served faces get the
+// wide fit's larger sizes. Above the tolerance the sources stay the paper's, bit for bit.
+TEST(SourceGeneration, TolerantFitsServeTheirRingsInTheReuseModes) {
+  const RippleSources below = ripple_sources(1e-4, 1e-3, ReuseMode::kTwoRings);
+  std::printf(
+      "ripple 1e-4, reuse 012: %zu fits (%zu wide), %zu reused, %zu refused; "
+      "paper's rings %zu fits, %zu reused, %zu refused\n",
+      below.tolerant.stats.fits, below.tolerant.stats.wide_fits, below.tolerant.stats.reused,
+      below.tolerant.stats.reuse_refused, below.paper.stats.fits, below.paper.stats.reused,
+      below.paper.stats.reuse_refused);
+  EXPECT_GT(below.tolerant.stats.wide_fits, below.tolerant.stats.fits / 2);
+  EXPECT_GT(below.tolerant.stats.reused, below.paper.stats.reused);
+  EXPECT_LT(below.tolerant.stats.reuse_refused, below.paper.stats.reuse_refused);
+  EXPECT_LT(below.tolerant.stats.fits, below.paper.stats.fits);
+  EXPECT_GT(median_smallest_size(below.tolerant), 1.5 * median_smallest_size(below.paper));
+
+  const RippleSources above = ripple_sources(2e-3, 1e-3, ReuseMode::kTwoRings);
+  EXPECT_EQ(above.tolerant.stats.wide_fits, 0u);
+  EXPECT_EQ(above.tolerant.stats.reused, above.paper.stats.reused);
+  ASSERT_EQ(above.tolerant.sources.size(), above.paper.sources.size());
+  for (std::size_t i = 0; i < above.paper.sources.size(); ++i) {
+    ASSERT_EQ(above.tolerant.sources[i].position, above.paper.sources[i].position) << i;
+    ASSERT_TRUE(above.tolerant.sources[i].metric == above.paper.sources[i].metric) << i;
   }
 }
 
