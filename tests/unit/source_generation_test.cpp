@@ -136,15 +136,20 @@ TEST(SourceGeneration, ContourCurvatureOnCylinderRim) {
   expect_contour_radius(g, 1.0, "cylinder rim");
 }
 
-TEST(SourceGeneration, IdenticalForOneAndTwoThreads) {
-  PreparedMesh prepared = prepare_mesh(generate_t1_mesh({.seed = 3, .target_vertices = 4000}));
-  GeneratedSources a = sources_of(prepared, ReuseMode::kFaceOnly, 1);
-  GeneratedSources b = sources_of(prepared, ReuseMode::kFaceOnly, 2);
+// The same sources, in the same order, bit for bit (call under ASSERT_NO_FATAL_FAILURE).
+void expect_same_sources(const GeneratedSources& a, const GeneratedSources& b) {
   ASSERT_EQ(a.sources.size(), b.sources.size());
   for (std::size_t i = 0; i < a.sources.size(); ++i) {
     ASSERT_EQ(a.sources[i].position, b.sources[i].position) << i;
     ASSERT_TRUE(a.sources[i].metric == b.sources[i].metric) << i;
   }
+}
+
+TEST(SourceGeneration, IdenticalForOneAndTwoThreads) {
+  PreparedMesh prepared = prepare_mesh(generate_t1_mesh({.seed = 3, .target_vertices = 4000}));
+  GeneratedSources a = sources_of(prepared, ReuseMode::kFaceOnly, 1);
+  GeneratedSources b = sources_of(prepared, ReuseMode::kFaceOnly, 2);
+  ASSERT_NO_FATAL_FAILURE(expect_same_sources(a, b));
 }
 
 // Streamed sources are generate_mesh_sources's, in its order, in several pieces handed over one
@@ -242,11 +247,7 @@ TEST(SourceGeneration, ThinningOnAFineInputKeepsTheField) {
   EXPECT_LT(thinned.stats.fits, faces / 2);
   EXPECT_EQ(thinned.stats.fits + thinned.stats.thinned, faces);
 
-  ASSERT_EQ(thinned_one.sources.size(), thinned.sources.size());
-  for (std::size_t i = 0; i < thinned.sources.size(); ++i) {
-    ASSERT_EQ(thinned_one.sources[i].position, thinned.sources[i].position) << i;
-    ASSERT_TRUE(thinned_one.sources[i].metric == thinned.sources[i].metric) << i;
-  }
+  ASSERT_NO_FATAL_FAILURE(expect_same_sources(thinned_one, thinned));
 
   ControlSpaceParameters cp;
   cp.h_min = o.sizing.h_min;
@@ -334,11 +335,8 @@ TEST(SourceGeneration, TolerantFitsKeepARippleAboveTheTolerance) {
     const RippleSources r = ripple_sources(2e-3, tolerance);
     EXPECT_EQ(r.tolerant.stats.accepted_fits, r.tolerant.stats.fits) << tolerance;
     EXPECT_EQ(r.tolerant.stats.wide_fits, 0u) << tolerance;
-    ASSERT_EQ(r.tolerant.sources.size(), r.paper.sources.size()) << tolerance;
-    for (std::size_t i = 0; i < r.paper.sources.size(); ++i) {
-      ASSERT_EQ(r.tolerant.sources[i].position, r.paper.sources[i].position) << i;
-      ASSERT_TRUE(r.tolerant.sources[i].metric == r.paper.sources[i].metric) << i;
-    }
+    SCOPED_TRACE(tolerance);
+    ASSERT_NO_FATAL_FAILURE(expect_same_sources(r.tolerant, r.paper));
   }
 }
 
@@ -364,11 +362,7 @@ TEST(SourceGeneration, TolerantFitsServeTheirRingsInTheReuseModes) {
   const RippleSources above = ripple_sources(2e-3, 1e-3, ReuseMode::kTwoRings);
   EXPECT_EQ(above.tolerant.stats.wide_fits, 0u);
   EXPECT_EQ(above.tolerant.stats.reused, above.paper.stats.reused);
-  ASSERT_EQ(above.tolerant.sources.size(), above.paper.sources.size());
-  for (std::size_t i = 0; i < above.paper.sources.size(); ++i) {
-    ASSERT_EQ(above.tolerant.sources[i].position, above.paper.sources[i].position) << i;
-    ASSERT_TRUE(above.tolerant.sources[i].metric == above.paper.sources[i].metric) << i;
-  }
+  ASSERT_NO_FATAL_FAILURE(expect_same_sources(above.tolerant, above.paper));
 }
 
 TEST(SourceGeneration, RejectsBadParameters) {
