@@ -83,8 +83,10 @@ int main(int argc, char** argv) {
   const auto& q = out.outcome.quality;
   const std::size_t triangles = out.outcome.result.mesh.n_faces();
   double pipeline = 0.0, quality = 0.0;
-  std::printf("%s (%zu input faces), hausdorff tolerance %g·D, curvature ratio %g, layers %d\n",
-              file.c_str(), out.input.faces, p.hausdorff, p.effective_curvature_ratio(), p.layers);
+  std::printf("%s (%zu input faces%s), hausdorff tolerance %g·D, curvature ratio %g, layers %d\n",
+              file.c_str(), out.input.faces,
+              out.input.spatially_reordered ? ", renumbered in Z-order" : "", p.hausdorff,
+              p.effective_curvature_ratio(), p.layers);
   for (const auto& [stage, seconds] : out.outcome.quality.stage_seconds) {
     std::printf("  %-14s %8.3f s\n", stage.c_str(), seconds);
     (stage == "quality" ? quality : pipeline) += seconds;

@@ -11,6 +11,7 @@
 
 #include "acsmesh/control_space_io.hpp"
 #include "acsmesh/input_error.hpp"
+#include "acsmesh/intersection_order.hpp"
 #include "acsmesh/mesh_io.hpp"
 #include "acsmesh/octree_control_space.hpp"
 #include "acsmesh/prepared_mesh.hpp"
@@ -64,7 +65,10 @@ int run_control_space(const ControlSpaceArgs& args) {
   cp.beta = args.gradation;
   OctreeControlSpace cs(bbox, cp);
   t0 = std::chrono::steady_clock::now();
-  cs.build(g.sources, args.method == "ave" ? BuildMethod::kAverage : BuildMethod::kIntersection);
+  const bool intersection = args.method != "ave";
+  // In the order the remesh pipeline intersects them in, for the same field.
+  if (intersection && prepared.report.spatially_reordered) scramble_for_intersection(g.sources);
+  cs.build(g.sources, intersection ? BuildMethod::kIntersection : BuildMethod::kAverage);
   const ControlSpaceStats st = cs.stats();
   std::printf("control space (%s): %zu leaves, %zu nodes, depth %d, %.1f MB (%.3f s)\n",
               args.method.c_str(), st.leaves, st.nodes, st.max_depth,

@@ -1,11 +1,15 @@
 // The low-quality cleanup after the remeshing loop: with no loop pass at all (max_passes 0) it
 // alone must remove deliberate slivers of a flat plate (a cap on the boundary, a cap inside, a
-// needle) while keeping the boundary, its corners and the plane.
+// needle) while keeping the boundary, its corners and the plane; and a strip of needles between
+// corners, which no midpoint split can mend, gets a vertex off the strip's line.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "acsmesh/mesh_io.hpp"
+#include "acsmesh/remesh_pipeline.hpp"
+#include "prep_test_support.hpp"
 #include "remesh_test_support.hpp"
 
 namespace acsmesh {
@@ -55,6 +59,19 @@ TEST(RemeshCleanup, RemovesSliversAndKeepsTheBoundary) {
     }
   }
   EXPECT_EQ(corners, 4u);
+}
+
+// plate_holes.STL listed in an order without locality is prepared in Z-order, and its field
+// (INT in scrambled order) leaves a strip of needles between corners of two hole rims at the
+// defaults: every midpoint split there makes another needle, and α min was 0.0013 before the
+// cleanup split such a strip's interior edges at the centroid of their two triangles.
+TEST(RemeshCleanup, ANeedleStripBetweenCornersIsMended) {
+  const PolygonSoup plate = read_mesh_file(testing::data_path("plate_holes.STL"));
+  const PipelineOutput out = run_remesh_pipeline(testing::shuffled(plate, 1), PipelineParameters{});
+  EXPECT_TRUE(out.input.spatially_reordered);
+  EXPECT_GE(out.outcome.quality.alpha_min, 0.2);
+  EXPECT_EQ(out.outcome.quality.inverted_triangles, 0u);
+  EXPECT_EQ(out.outcome.quality.corners_kept, out.outcome.quality.corners_input);
 }
 
 }  // namespace

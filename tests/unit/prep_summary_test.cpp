@@ -39,6 +39,7 @@ const char* const kPrepKeys[] = {"repeated_corners_dropped",
                                  "sharp_parallel_dropped",
                                  "sharp_isolated_dropped",
                                  "sharp_completed",
+                                 "spatially_reordered",
                                  "seconds"};
 
 TEST(PrepSummary, CubeFacts) {

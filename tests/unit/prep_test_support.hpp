@@ -5,16 +5,41 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <numeric>
+#include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "acsmesh/mesh_types.hpp"
 #include "acsmesh/polygon_soup.hpp"
 
 namespace acsmesh::testing {
+
+// The same surface with its points and its faces listed in a random order (each face keeps
+// its corner cycle and first corner).
+inline PolygonSoup shuffled(const PolygonSoup& soup, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::vector<std::uint32_t> new_index(soup.points.size());
+  std::iota(new_index.begin(), new_index.end(), 0u);
+  std::shuffle(new_index.begin(), new_index.end(), rng);
+  PolygonSoup out;
+  out.points.resize(soup.points.size());
+  for (std::size_t v = 0; v < soup.points.size(); ++v) out.points[new_index[v]] = soup.points[v];
+  std::vector<std::size_t> faces(soup.num_faces());
+  std::iota(faces.begin(), faces.end(), std::size_t{0});
+  std::shuffle(faces.begin(), faces.end(), rng);
+  for (std::size_t f : faces) {
+    std::vector<std::uint32_t> ids;
+    for (std::uint32_t v : soup.face(f)) ids.push_back(new_index[v]);
+    out.add_face(ids);
+  }
+  return out;
+}
 
 inline std::string data_path(const std::string& name) {
   return std::string(ACSMESH_TEST_DATA_DIR) + "/" + name;

@@ -40,6 +40,9 @@ struct PrepReport {
   std::size_t sharp_parallel_dropped = 0;  // beside a feature edge of the same face at < 10°
   std::size_t sharp_isolated_dropped = 0;
   std::size_t sharp_completed = 0;  // edges added to close chains
+  // The file's face order had no locality: points and faces were renumbered in Z-order, and INT
+  // takes the face sources in a scrambled order (docs/decisions/0007-spatial-order.md).
+  bool spatially_reordered = false;
   double seconds = 0.0;
 };
 

@@ -94,6 +94,7 @@ struct RemeshOutcome {
 struct InputSummary {
   std::size_t vertices = 0, faces = 0;
   double diagonal = 0.0;
+  bool spatially_reordered = false;  // PrepReport::spatially_reordered
 };
 
 struct PipelineOutput {

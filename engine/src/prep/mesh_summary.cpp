@@ -117,6 +117,7 @@ std::string to_json(const MeshSummary& s, int indent) {
       {"sharp_parallel_dropped", p.sharp_parallel_dropped},
       {"sharp_isolated_dropped", p.sharp_isolated_dropped},
       {"sharp_completed", p.sharp_completed},
+      {"spatially_reordered", p.spatially_reordered},
       {"seconds", p.seconds},
   };
   return j.dump(indent);
@@ -160,6 +161,8 @@ std::string to_text(const MeshSummary& s) {
     << "sharp filtering     " << p.sharp_candidates << " candidates, " << p.sharp_parallel_dropped
     << " close parallels and " << p.sharp_isolated_dropped << " isolated dropped, "
     << p.sharp_completed << " completed\n"
+    << "face order          "
+    << (p.spatially_reordered ? "no locality: renumbered in Z-order" : "kept (local)") << "\n"
     << "prep time           " << p.seconds << " s\n";
   return o.str();
 }

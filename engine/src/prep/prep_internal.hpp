@@ -62,6 +62,14 @@ std::vector<std::uint32_t> weld_vertices(const PolygonSoup& soup, double toleran
 FlatMesh cleanup_faces(const PolygonSoup& soup, const std::vector<std::uint32_t>& representative,
                        double diagonal, PrepReport& report);
 
+// Whether most consecutive faces of the mesh are neighbours (spatial_order.cpp).
+bool face_order_has_locality(const FlatMesh& mesh);
+
+// Renumbers points and faces in Z-order of their positions (centroids for faces): neighbours
+// end up close in memory, and the order depends on the geometry only, not on the file's order
+// (spatial_order.cpp). Each face keeps its corners' cycle and first corner.
+void order_spatially(FlatMesh& mesh);
+
 // Groups the halfedges by undirected edge (deterministic, O(corners)); fills corner_face.
 EdgeTable build_edge_table(FlatMesh& mesh);
 

@@ -1,5 +1,6 @@
 // prepare_mesh: the preprocessing pipeline of paper §2 step 1 and §7, in this order:
-// weld → clean faces → edge table → orient → halfedge build → normals → sharp edges → corners.
+// weld → clean faces → spatial order (for a face order without locality) → edge table → orient →
+// halfedge build → normals → sharp edges → corners.
 
 #include "acsmesh/prepared_mesh.hpp"
 
@@ -52,6 +53,10 @@ PreparedMesh prepare_mesh(PolygonSoup soup, const PrepOptions& options) {
                          " faces are degenerate or duplicates");
   }
   soup = PolygonSoup();  // release the input before the halfedge mesh is allocated
+  if (!prep::face_order_has_locality(flat)) {
+    prep::order_spatially(flat);
+    report.spatially_reordered = true;
+  }
 
   {
     // Scoped: nothing reads the edge table once the halfedge mesh holds the connectivity.

@@ -146,23 +146,12 @@ bool try_collapse(RemeshState& s, FH f) {
   return false;
 }
 
-// Splits the face's longest edge when the worst α of the faces on both sides rises (a cap
-// over a long feature edge, which no flip may cut).
-bool try_split(RemeshState& s, FH f) {
+// Splits edge e at q when the worst α of the faces on both sides rises (a cap over a long
+// feature edge, which no flip may cut).
+bool split_if_better(RemeshState& s, OpenMesh::EdgeHandle e, const Eigen::Vector3d& q,
+                     const VertexData& dq) {
   TriMesh& m = s.mesh;
-  OpenMesh::EdgeHandle e;
-  double longest = 0;
-  for (auto h : m.fh_range(f)) {
-    const double l = s.edge_length(m.edge_handle(h));
-    if (l > longest) {
-      longest = l;
-      e = m.edge_handle(h);
-    }
-  }
-  if (!e.is_valid() || longest < 2 * s.p.collapse_length) return false;
-  Eigen::Vector3d q;
-  VertexData dq;
-  if (!place_split_vertex(s, e, q, dq) || !s.near_input(q, dq.triangle)) return false;
+  if (!s.near_input(q, dq.triangle)) return false;
   // q lies off the edge, on the surface: the chords to the edge's ends are new too.
   const HH h0 = m.halfedge_handle(e, 0);
   if (!cleanup_chord_ok(s, q, s.pos(m.from_vertex_handle(h0)), dq.triangle) ||
@@ -187,6 +176,47 @@ bool try_split(RemeshState& s, FH f) {
   if (after < before + kMinGain) return false;
   split_edge(s, e, q, dq);
   return true;
+}
+
+// Splits the face's longest edge at its midpoint when that raises the worst α. Else splits one
+// of its interior edges, longest first, at the centroid of the edge's two triangles' corners:
+// a needle strip between corners (which neither move nor go), where every midpoint split makes
+// another needle, gets a vertex off the strip's line.
+bool try_split(RemeshState& s, FH f) {
+  TriMesh& m = s.mesh;
+  OpenMesh::EdgeHandle e;
+  double longest = 0;
+  for (auto h : m.fh_range(f)) {
+    const double l = s.edge_length(m.edge_handle(h));
+    if (l > longest) {
+      longest = l;
+      e = m.edge_handle(h);
+    }
+  }
+  if (!e.is_valid() || longest < 2 * s.p.collapse_length) return false;
+  Eigen::Vector3d q;
+  VertexData dq;
+  if (place_split_vertex(s, e, q, dq) && split_if_better(s, e, q, dq)) return true;
+  for (const OpenMesh::EdgeHandle g : edges_by_length(s, f, /*longest_first=*/true)) {
+    if (s.is_feature(g) || m.is_boundary(g) || s.edge_length(g) < 2 * s.p.collapse_length) {
+      continue;
+    }
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (int side = 0; side < 2; ++side) {
+      const HH h = m.halfedge_handle(g, side);
+      centroid +=
+          s.pos(m.from_vertex_handle(h)) + s.pos(m.to_vertex_handle(m.next_halfedge_handle(h)));
+    }
+    centroid /= 4.0;
+    const HH h0 = m.halfedge_handle(g, 0);
+    const SurfaceProjection sp =
+        s.ref.project_to_surface(centroid, s.vd(m.from_vertex_handle(h0)).triangle);
+    if (!sp.point.allFinite()) continue;
+    const VertexData dc =
+        s.make_vertex_data(sp.point, sp.normal, sp.triangle, kNoCurve, kNoSegment);
+    if (split_if_better(s, g, sp.point, dc)) return true;
+  }
+  return false;
 }
 
 // The worst α of v's faces with v at q, or −1 when a guard fails.

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "acsmesh/input_error.hpp"
+#include "acsmesh/intersection_order.hpp"
 #include "acsmesh/octree_control_space.hpp"
 #include "acsmesh/reference_geometry.hpp"
 
@@ -178,9 +179,19 @@ BuiltControlSpace build_octree_control_space(const PreparedMesh& prepared,
   out.space = std::make_unique<OctreeControlSpace>(bounding_box(prepared.mesh), cp);
   if (p.method == BuildMethod::kIntersection) {
     // INT inserts in the sources' order, one at a time: it runs beside the fits of later faces
-    // (its time falls in the sources stage) and gives build()'s field bit for bit.
-    out.sources = stream_mesh_sources(
-        prepared, so, [&](std::span<const MetricSource> s) { out.space->insert_unsmoothed(s); });
+    // (its time falls in the sources stage) and gives build()'s field bit for bit. A mesh that
+    // preparation renumbered in Z-order has its sources scrambled first (intersection_order.hpp).
+    const auto insert = [&](std::span<const MetricSource> s) { out.space->insert_unsmoothed(s); };
+    if (prepared.report.spatially_reordered) {
+      ScrambledSourceStream scrambled(insert);
+      out.sources = stream_mesh_sources(prepared, so,
+                                        [&](std::span<const MetricSource> s) { scrambled.add(s); });
+      const auto last_window = Clock::now();
+      scrambled.finish();
+      out.sources.seconds += seconds_since(last_window);
+    } else {
+      out.sources = stream_mesh_sources(prepared, so, insert);
+    }
     const auto t0 = Clock::now();
     out.space->smooth();
     out.build_seconds = seconds_since(t0);
@@ -188,6 +199,9 @@ BuiltControlSpace build_octree_control_space(const PreparedMesh& prepared,
   }
   GeneratedSources generated = generate_mesh_sources(prepared, so);
   out.sources = generated.stats;
+  if (p.method == BuildMethod::kIntersection && prepared.report.spatially_reordered) {
+    scramble_for_intersection(generated.sources);
+  }
   const auto t0 = Clock::now();
   out.space->build(generated.sources, p.method);
   out.build_seconds = seconds_since(t0);
@@ -293,7 +307,8 @@ PipelineOutput run_remesh_pipeline(PolygonSoup soup, const PipelineParameters& p
   // On the heap, so that it can be freed part-way (new T(f()) builds it in place: OpenMesh
   // meshes cannot be moved, a move copies them).
   std::unique_ptr<PreparedMesh> prepared(new PreparedMesh(prepare_mesh(std::move(soup), po)));
-  out.input = {prepared->mesh.n_vertices(), prepared->mesh.n_faces(), prepared->diagonal};
+  out.input = {prepared->mesh.n_vertices(), prepared->mesh.n_faces(), prepared->diagonal,
+               prepared->report.spatially_reordered};
   times.emplace_back(to_string(PipelineStage::kPrepare), seconds_since(t0));
   reporter.report(PipelineStage::kSources, 0.0);
   // Preparation's freed temporaries stay resident in the heap while the sources' large arrays
