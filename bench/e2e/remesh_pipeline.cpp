@@ -39,15 +39,20 @@ const std::map<std::string, PeerRow> kMmgs = {
     {"bunny_loop2.ply", {9.56, 252, 30002, 0.192}},
 };
 
-// Peak resident memory so far, from /proc (VmHWM): read when a stage starts, it is the peak of
-// the stages before, so the growth between two readings belongs to one stage.
-double high_water_mb() {
+// A line of /proc/self/status in MB ("VmHWM:" the peak resident memory so far, "VmRSS:" the
+// resident memory now). The peak read when a stage starts is the peak of the stages before, so
+// the growth between two readings belongs to one stage; what is resident then is what the
+// stages before left alive.
+double status_mb(const std::string& key) {
   std::ifstream status("/proc/self/status");
   std::string line;
   while (std::getline(status, line)) {
-    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;  // in kB
+    if (line.rfind(key, 0) == 0) return std::stod(line.substr(key.size())) / 1024.0;  // in kB
   }
   return 0.0;
+}
+double high_water_mb() {
+  return status_mb("VmHWM:");
 }
 
 }  // namespace
@@ -68,13 +73,21 @@ int main(int argc, char** argv) {
   app.add_option("--source-thinning", p.source_thinning,
                  "Share of a fit's size within which it stands for later faces (0 = off)");
   app.add_option("--samples", p.quality.hausdorff_samples, "Hausdorff samples per side");
+  app.add_option("--collapse-regions", p.remesh.collapse_region_vertices,
+                 "Vertices a region of the parallel collapses holds (0 = off)");
   CLI11_PARSE(app, argc, argv);
 
   const auto t0 = std::chrono::steady_clock::now();
   // Peak memory when each stage starts (the stage before it ends there).
-  std::vector<std::pair<acsmesh::PipelineStage, double>> peaks;
+  struct StageMemory {
+    acsmesh::PipelineStage stage;
+    double peak_mb, resident_mb;
+  };
+  std::vector<StageMemory> peaks;
   const auto progress = [&](acsmesh::PipelineStage stage, double) {
-    if (peaks.empty() || peaks.back().first != stage) peaks.emplace_back(stage, high_water_mb());
+    if (peaks.empty() || peaks.back().stage != stage) {
+      peaks.push_back({stage, high_water_mb(), status_mb("VmRSS:")});
+    }
     return true;
   };
   acsmesh::PipelineOutput out =
@@ -92,8 +105,13 @@ int main(int argc, char** argv) {
     (stage == "quality" ? quality : pipeline) += seconds;
   }
   std::printf("  peak memory at the start of each stage:");
-  for (const auto& [stage, mb] : peaks) std::printf(" %s %.0f MB,", acsmesh::to_string(stage), mb);
+  for (const auto& m : peaks) std::printf(" %s %.0f MB,", acsmesh::to_string(m.stage), m.peak_mb);
   std::printf(" end %.0f MB\n", high_water_mb());
+  std::printf("  resident at the start of each stage:");
+  for (const auto& m : peaks) {
+    std::printf(" %s %.0f MB,", acsmesh::to_string(m.stage), m.resident_mb);
+  }
+  std::printf(" end %.0f MB\n", status_mb("VmRSS:"));
   std::printf("  pipeline (without quality) %.3f s, wall incl. reading %.3f s, peak %.0f MB\n",
               pipeline, wall - quality, peak_rss_mb());
   std::printf(

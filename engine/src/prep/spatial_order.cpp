@@ -22,50 +22,11 @@
 #include <cstdint>
 #include <vector>
 
+#include "mesh/morton_code.hpp"
 #include "prep/prep_internal.hpp"
 
 namespace acsmesh::prep {
 namespace {
-
-constexpr int kBitsPerAxis = 21;  // 3 x 21 = 63 bits
-constexpr double kCells = static_cast<double>((1u << kBitsPerAxis) - 1);
-
-// Spreads the low 21 bits of x to every third bit.
-std::uint64_t spread_bits(std::uint64_t x) {
-  x &= 0x1fffff;
-  x = (x | x << 32) & 0x1f00000000ffffULL;
-  x = (x | x << 16) & 0x1f0000ff0000ffULL;
-  x = (x | x << 8) & 0x100f00f00f00f00fULL;
-  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
-  x = (x | x << 2) & 0x1249249249249249ULL;
-  return x;
-}
-
-class MortonCode {
- public:
-  explicit MortonCode(const std::vector<Eigen::Vector3d>& points) {
-    Eigen::Vector3d hi = points.front();
-    lo_ = hi;
-    for (const Eigen::Vector3d& p : points) {
-      lo_ = lo_.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
-    const double extent = (hi - lo_).maxCoeff();
-    scale_ = extent > 0 ? kCells / extent : 0.0;
-  }
-  std::uint64_t operator()(const Eigen::Vector3d& p) const {
-    std::uint64_t code = 0;
-    for (int axis = 0; axis < 3; ++axis) {
-      const double cell = std::clamp((p[axis] - lo_[axis]) * scale_, 0.0, kCells);
-      code |= spread_bits(static_cast<std::uint64_t>(cell)) << axis;
-    }
-    return code;
-  }
-
- private:
-  Eigen::Vector3d lo_;
-  double scale_ = 0.0;
-};
 
 bool lexicographic_less(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
@@ -113,7 +74,9 @@ void order_spatially(FlatMesh& mesh) {
   const std::size_t np = mesh.points.size();
   const std::size_t nf = mesh.num_faces();
   if (np == 0 || nf == 0) return;
-  const MortonCode morton(mesh.points);
+  Eigen::AlignedBox3d box;
+  for (const Eigen::Vector3d& p : mesh.points) box.extend(p);
+  const MortonCode morton(box);
 
   // Points.
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(np);

@@ -159,6 +159,12 @@ bool collapse_topology_allows(const RemeshState& s, OpenMesh::HalfedgeHandle h) 
 }
 
 void collapse_edge(RemeshState& s, OpenMesh::HalfedgeHandle h) {
+  s.stamps.tick();
+  collapse_edge_in_place(s, h);
+  s.deleted_since_compact = true;
+}
+
+void collapse_edge_in_place(RemeshState& s, OpenMesh::HalfedgeHandle h) {
   TriMesh& m = s.mesh;
   // The two edges of each removed triangle merge into one: keep the feature data of either.
   const auto v1 = m.to_vertex_handle(h);
@@ -175,9 +181,7 @@ void collapse_edge(RemeshState& s, OpenMesh::HalfedgeHandle h) {
     const auto e1 = m.edge_handle(hh == h ? next : after);
     merged[n_merged++] = std::make_pair(opp, s.is_feature(e1) ? s.ed(e1) : s.ed(e0));
   }
-  s.stamps.tick();
   m.collapse(h);
-  s.deleted_since_compact = true;
   s.stamps.changed_with_ring(v1);  // v0's neighbours are v1's now
   for (int i = 0; i < n_merged; ++i) {
     const auto hh = m.find_halfedge(v1, merged[i].first);
@@ -185,13 +189,9 @@ void collapse_edge(RemeshState& s, OpenMesh::HalfedgeHandle h) {
   }
 }
 
-namespace {
-
 double collapse_threshold(const RemeshState& s, OpenMesh::EdgeHandle e) {
   return s.is_feature(e) ? s.p.collapse_length_boundary : s.p.collapse_length;
 }
-
-}  // namespace
 
 // The α is needed on both sides to rank them; the link condition and the Hausdorff guard, the
 // costly tests, run on the better side first and on the other only when the better one fails
@@ -239,6 +239,7 @@ constexpr std::size_t kChoiceGrain = 64;
 }  // namespace
 
 std::size_t collapse_short_edges(RemeshState& s) {
+  const std::size_t within_regions = collapse_within_regions(s);
   TriMesh& m = s.mesh;
   // Reserved for every edge: on a fine start mesh most edges are short, and growing by doubling
   // would hold the old and new buffers at once at the remesh's memory peak (bunny_loop2: 50 MB
@@ -289,7 +290,7 @@ std::size_t collapse_short_edges(RemeshState& s) {
       ++collapses;
     }
   }
-  return collapses;
+  return within_regions + collapses;
 }
 
 }  // namespace acsmesh::remesh_ops

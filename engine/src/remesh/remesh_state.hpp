@@ -73,6 +73,8 @@ class RemeshState {
   // (edge_collapse.cpp, edge_flip.cpp); false judges every edge in turn, with the same result
   // (tests compare the two).
   bool judge_ahead = true;
+  // RemeshParameters::collapse_region_vertices; tests set smaller regions on small meshes.
+  std::size_t collapse_region_vertices = p.collapse_region_vertices;
   std::span<const Eigen::Vector3d> input_points;  // ref.input_points(): curve chains index it
   const TriangleBvh& input_triangles;             // ref.input_triangles(), for facet normals
   OpenMesh::VPropHandleT<VertexData> vdata;
@@ -259,12 +261,21 @@ double collapse_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h,
 double collapse_shape_quality(const RemeshState& s, OpenMesh::HalfedgeHandle h,
                               double length_scale = 1.0);
 bool collapse_stays_near_input(const RemeshState& s, OpenMesh::HalfedgeHandle h);
+// The metric length under which the sweep collapses e (the boundary one for a feature edge).
+double collapse_threshold(const RemeshState& s, OpenMesh::EdgeHandle e);
 // The halfedge to collapse e by when e is shorter than below_length, invalid for none: the side
 // with the better α among those that pass every test (side 0 on a tie).
 OpenMesh::HalfedgeHandle choose_collapse(const RemeshState& s, OpenMesh::EdgeHandle e,
                                          double below_length);
 // Collapses h, keeping the feature data of the edges that merge.
 void collapse_edge(RemeshState& s, OpenMesh::HalfedgeHandle h);
+// The same without the clock's tick and the compaction flag, the state every collapse shares:
+// it writes only the elements around h's ends (collapse_within_regions runs it in parallel).
+void collapse_edge_in_place(RemeshState& s, OpenMesh::HalfedgeHandle h);
+// The collapse sweep's first part on a mesh of many regions (collapse_within_regions.cpp): the
+// short edges deep inside each region, shortest first within it, the regions in parallel. The
+// sweep then takes every short edge left, across the regions' borders too.
+std::size_t collapse_within_regions(RemeshState& s);
 // After each collapse sweep: a feature curve left with more edges than its metric length
 // rounds to (at least one, three when closed) loses its shortest edges under unit length, each
 // collapse guarded as in the sweep (feature_curve_thinning.cpp).
