@@ -199,9 +199,6 @@ BuiltControlSpace build_octree_control_space(const PreparedMesh& prepared,
   }
   GeneratedSources generated = generate_mesh_sources(prepared, so);
   out.sources = generated.stats;
-  if (p.method == BuildMethod::kIntersection && prepared.report.spatially_reordered) {
-    scramble_for_intersection(generated.sources);
-  }
   const auto t0 = Clock::now();
   out.space->build(generated.sources, p.method);
   out.build_seconds = seconds_since(t0);
