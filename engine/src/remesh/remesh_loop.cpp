@@ -249,6 +249,10 @@ RemeshResult remesh(TriangulatedMesh&& start, const ReferenceGeometry& reference
     const std::size_t collapses =
         remesh_ops::collapse_short_edges(s) + remesh_ops::thin_feature_curves(s);
     stats.seconds_collapse += seconds_since(t0);
+    // Compacted before the flips: they and the smoothing size their arrays by the mesh's
+    // element counts, which after bunny_loop2's first collapses are 95 % deleted elements
+    // (those arrays were the remesh's memory peak, 284 -> 275 MB, and cost 0.09 s).
+    s.compact();
     within_pass(0.4);
     t0 = Clock::now();
     stats.flips += remesh_ops::flip_edges(s);
