@@ -190,19 +190,16 @@ TEST(RemeshReference, CircularBoundaryIsOneClosedCurveFollowedByTheFit) {
   EXPECT_LT(worst_fit, 1 - std::cos(M_PI / 48));
 }
 
-// The pipeline frees the prepared mesh when the reference says it is done with it, before the
-// BVH and the vertex lists are built: a reference whose prepared mesh was destroyed then must
-// answer exactly as one built with it alive (under ASan, any later read of it would fail).
+// The pipeline fits the patches, then frees the prepared mesh before the reference is completed
+// from the triangles: a reference whose prepared mesh was destroyed then must answer exactly as
+// one built with it alive (under ASan, any later read of it would fail).
 TEST(RemeshReference, ThePreparedMeshMayBeFreedOnceThePatchesAreFitted) {
   auto p = testing::uniform_pipeline(testing::icosphere(1.0, 3, 0.2), 0.1);
   auto prepared = std::make_unique<PreparedMesh>(p.prepared);
-  int calls = 0;
-  const ReferenceGeometry freed(*prepared, p.triangles, *p.cs, ReferenceOptions{}, [&] {
-    ++calls;
-    prepared.reset();
-  });
-  EXPECT_EQ(calls, 1);
-  EXPECT_EQ(prepared, nullptr);
+  ReferencePatches patches(*prepared, *p.cs);
+  prepared.reset();
+  const ReferenceGeometry freed(std::move(patches), p.triangles);
+  EXPECT_THROW(ReferenceGeometry(std::move(patches), p.triangles), std::invalid_argument);
   const ReferenceGeometry& kept = *p.reference;
   EXPECT_EQ(freed.stats().patches, kept.stats().patches);
   EXPECT_EQ(freed.stats().patches_fitted, kept.stats().patches_fitted);

@@ -8,7 +8,6 @@
 // Remeshing places every new or moved vertex with these projections (docs/remeshing.md).
 
 #include <cstdint>
-#include <functional>
 #include <limits>
 #include <memory>
 #include <span>
@@ -75,15 +74,34 @@ inline Eigen::Vector3d unit_triangle_normal(const Eigen::Vector3d& a, const Eige
   return n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : n;
 }
 
+// The first half of a ReferenceGeometry, read from the prepared mesh alone: the polygons
+// grouped into patches (a seed polygon and its neighbours each) and each patch's quadric,
+// fitted in parallel. The pipeline fits them before it triangulates, so that the prepared
+// mesh is freed before the triangulated copy is indexed: on bunny_loop2 the prepared mesh,
+// the start mesh and the patches side by side were the pipeline's memory peak.
+class ReferencePatches {
+ public:
+  ReferencePatches(const PreparedMesh& prepared, const ControlSpace& cs,
+                   const ReferenceOptions& options = {});
+  ~ReferencePatches();
+  ReferencePatches(ReferencePatches&&) noexcept;
+  ReferencePatches& operator=(ReferencePatches&&) noexcept;
+
+ private:
+  friend class ReferenceGeometry;
+  struct Data;
+  std::unique_ptr<Data> d_;
+};
+
 class ReferenceGeometry {
  public:
-  // Builds patches (a seed polygon and its neighbours each, fitted in parallel) and feature
-  // curves. `prepared` is not read once the patches are fitted: done_with_prepared, when
-  // given, is called then, and may free it before the rest (the BVH, vertex-to-triangle
-  // lists: 50 MB on bunny_loop2) is built.
+  // Fits the patches (ReferencePatches), then builds the rest from the triangulated input.
   ReferenceGeometry(const PreparedMesh& prepared, const TriangulatedMesh& triangles,
-                    const ControlSpace& cs, const ReferenceOptions& options = {},
-                    const std::function<void()>& done_with_prepared = {});
+                    const ControlSpace& cs, const ReferenceOptions& options = {});
+  // The second half: the triangles' search structures (a BVH, vertex-to-triangle lists) and
+  // the feature curves, around patches fitted to the prepared mesh `triangles` was made of
+  // (which need not exist any more).
+  ReferenceGeometry(ReferencePatches patches, const TriangulatedMesh& triangles);
   ~ReferenceGeometry();
   ReferenceGeometry(ReferenceGeometry&&) noexcept;
   ReferenceGeometry& operator=(ReferenceGeometry&&) noexcept;

@@ -72,8 +72,8 @@ enum class PipelineStage {
   kPrepare,
   kSources,
   kControlSpace,
-  kTriangulate,
-  kReference,
+  kReference,    // patch quadrics (its time includes the triangles' search structures, built after)
+  kTriangulate,  // polygons split into triangles: the remesh's start mesh
   kRemesh,
   kQuality
 };

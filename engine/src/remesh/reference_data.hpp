@@ -60,6 +60,15 @@ class SparseCurveIndex {
 
 }  // namespace remesh_ops
 
+struct ReferencePatches::Data {
+  ReferenceOptions options;
+  double diagonal = 0.0;
+  double max_deviation = 0.0;                // options.max_deviation_relative · D
+  std::vector<std::uint32_t> polygon_patch;  // patch of each prepared polygon
+  std::vector<remesh_ops::Patch> patches;
+  double seconds = 0.0;
+};
+
 struct ReferenceGeometry::Data {
   ReferenceOptions options;
   double diagonal = 0.0;

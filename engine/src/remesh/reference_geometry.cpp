@@ -106,77 +106,94 @@ std::vector<std::uint32_t> group_polygons(const PreparedMesh& prepared,
 
 }  // namespace
 
-ReferenceGeometry::ReferenceGeometry(const PreparedMesh& prepared,
-                                     const TriangulatedMesh& triangles, const ControlSpace& cs,
-                                     const ReferenceOptions& options,
-                                     const std::function<void()>& done_with_prepared)
+ReferencePatches::ReferencePatches(const PreparedMesh& prepared, const ControlSpace& cs,
+                                   const ReferenceOptions& options)
     : d_(std::make_unique<Data>()) {
   const auto t0 = std::chrono::steady_clock::now();
   Data& d = *d_;
   d.options = options;
   d.diagonal = prepared.diagonal;
   d.max_deviation = options.max_deviation_relative * prepared.diagonal;
+  const std::size_t nf = prepared.mesh.n_faces();
+  // Seeds first; a claimed polygon whose seed has no fit over the full rings (a fallback to
+  // fewer rings leaves it on the edge of the fitted points, or outside) gets its own fit.
+  std::vector<std::uint32_t> seeds;
+  d.polygon_patch = group_polygons(prepared, seeds);
+  struct Worker {
+    explicit Worker(const PreparedMesh& pm) : gatherer(pm) {}
+    NeighbourhoodGatherer gatherer;
+    FaceNeighbourhood nb;
+  };
+  tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(prepared); });
+  auto fit_all = [&](std::size_t first_patch, std::vector<int>& layers) {
+    layers.assign(seeds.size() - first_patch, 0);
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(first_patch, seeds.size(), 64), [&](const auto& range) {
+          Worker& w = workers.local();
+          for (std::size_t k = range.begin(); k < range.end(); ++k) {
+            d.patches[k] = fit_patch(prepared, cs, options, d.max_deviation, w.gatherer, w.nb,
+                                     OpenMesh::FaceHandle(static_cast<int>(seeds[k])),
+                                     layers[k - first_patch]);
+          }
+        });
+  };
+  std::vector<int> seed_layers;
+  // Room for the own fits added below (at most one a polygon; address space until written):
+  // growing the patches then reallocated bunny_loop2's 78 MB of them, old beside new, the
+  // pipeline's memory peak (488 -> 558 MB).
+  d.patches.reserve(nf);
+  d.patches.resize(seeds.size());
+  fit_all(0, seed_layers);
+  const std::size_t grouped = seeds.size();
+  const int full_rings = std::max(1, options.patch_layers);
+  for (std::uint32_t f = 0; f < nf; ++f) {
+    const std::uint32_t id = d.polygon_patch[f];
+    if (id < grouped && seeds[id] != f && seed_layers[id] < full_rings) {
+      d.polygon_patch[f] = static_cast<std::uint32_t>(seeds.size());
+      seeds.push_back(f);
+    }
+  }
+  if (seeds.size() > grouped) {
+    std::vector<int> own_layers;
+    d.patches.resize(seeds.size());
+    fit_all(grouped, own_layers);
+  }
+  d.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+ReferencePatches::~ReferencePatches() = default;
+ReferencePatches::ReferencePatches(ReferencePatches&&) noexcept = default;
+ReferencePatches& ReferencePatches::operator=(ReferencePatches&&) noexcept = default;
+
+ReferenceGeometry::ReferenceGeometry(const PreparedMesh& prepared,
+                                     const TriangulatedMesh& triangles, const ControlSpace& cs,
+                                     const ReferenceOptions& options)
+    : ReferenceGeometry(ReferencePatches(prepared, cs, options), triangles) {}
+
+ReferenceGeometry::ReferenceGeometry(ReferencePatches fitted, const TriangulatedMesh& triangles)
+    : d_(std::make_unique<Data>()) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!fitted.d_) throw std::invalid_argument("ReferenceGeometry: patches moved from");
+  ReferencePatches::Data& from = *fitted.d_;
+  Data& d = *d_;
+  d.options = from.options;
+  d.diagonal = from.diagonal;
+  d.max_deviation = from.max_deviation;
   const TriMesh& tm = triangles.mesh;
   if (triangles.edge_flags.size() != tm.n_edges() ||
       triangles.vertex_flags.size() != tm.n_vertices() ||
       triangles.face_polygon.size() != tm.n_faces()) {
     throw std::invalid_argument("ReferenceGeometry: triangulated mesh flags do not match it");
   }
-
-  // The patch of each polygon. The input's own arrays are filled after `prepared` is freed:
-  // beside it and the start mesh they were bunny_loop2's memory peak (317 MB).
-  std::vector<std::uint32_t> polygon_patch;
-  {
-    // Scoped: the workers' gatherers index `prepared`.
-    const std::size_t nf = prepared.mesh.n_faces();
-    for (std::uint32_t p : triangles.face_polygon) {
-      if (p >= nf) throw std::invalid_argument("ReferenceGeometry: face_polygon out of range");
-    }
-    // Seeds first; a claimed polygon whose seed has no fit over the full rings (a fallback to
-    // fewer rings leaves it on the edge of the fitted points, or outside) gets its own fit.
-    std::vector<std::uint32_t> seeds;
-    polygon_patch = group_polygons(prepared, seeds);
-    struct Worker {
-      explicit Worker(const PreparedMesh& pm) : gatherer(pm) {}
-      NeighbourhoodGatherer gatherer;
-      FaceNeighbourhood nb;
-    };
-    tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(prepared); });
-    auto fit_all = [&](std::size_t first_patch, std::vector<int>& layers) {
-      layers.assign(seeds.size() - first_patch, 0);
-      tbb::parallel_for(
-          tbb::blocked_range<std::size_t>(first_patch, seeds.size(), 64), [&](const auto& range) {
-            Worker& w = workers.local();
-            for (std::size_t k = range.begin(); k < range.end(); ++k) {
-              d.patches[k] = fit_patch(prepared, cs, options, d.max_deviation, w.gatherer, w.nb,
-                                       OpenMesh::FaceHandle(static_cast<int>(seeds[k])),
-                                       layers[k - first_patch]);
-            }
-          });
-    };
-    std::vector<int> seed_layers;
-    // Room for the own fits added below (at most one a polygon; address space until written):
-    // growing the patches then reallocated bunny_loop2's 78 MB of them, old beside new, the
-    // pipeline's memory peak (488 -> 558 MB).
-    d.patches.reserve(nf);
-    d.patches.resize(seeds.size());
-    fit_all(0, seed_layers);
-    const std::size_t grouped = seeds.size();
-    const int full_rings = std::max(1, options.patch_layers);
-    for (std::uint32_t f = 0; f < nf; ++f) {
-      const std::uint32_t id = polygon_patch[f];
-      if (id < grouped && seeds[id] != f && seed_layers[id] < full_rings) {
-        polygon_patch[f] = static_cast<std::uint32_t>(seeds.size());
-        seeds.push_back(f);
-      }
-    }
-    if (seeds.size() > grouped) {
-      std::vector<int> own_layers;
-      d.patches.resize(seeds.size());
-      fit_all(grouped, own_layers);
+  std::vector<std::uint32_t> polygon_patch = std::move(from.polygon_patch);
+  for (std::uint32_t p : triangles.face_polygon) {
+    if (p >= polygon_patch.size()) {
+      throw std::invalid_argument("ReferenceGeometry: face_polygon out of range");
     }
   }
-  if (done_with_prepared) done_with_prepared();  // prepared is not read from here on
+  d.patches = std::move(from.patches);
+  const double fitting_seconds = from.seconds;
+  fitted.d_.reset();
 
   d.points.resize(tm.n_vertices());
   for (auto v : tm.vertices()) d.points[v.idx()] = to_eigen(tm.point(v));
@@ -214,7 +231,8 @@ ReferenceGeometry::ReferenceGeometry(const PreparedMesh& prepared,
   d.build_curves(tm, triangles.edge_flags, triangles.vertex_flags);
   d.stats.curves = d.curves.size();
   for (const auto& c : d.curves) d.stats.closed_curves += c.closed ? 1 : 0;
-  d.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  d.stats.seconds = fitting_seconds +
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 ReferenceGeometry::~ReferenceGeometry() = default;

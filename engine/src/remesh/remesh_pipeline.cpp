@@ -3,9 +3,6 @@
 #include <tbb/global_control.h>
 
 #include <chrono>
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
 #include <cmath>
 #include <optional>
 #include <set>
@@ -15,19 +12,11 @@
 #include "acsmesh/intersection_order.hpp"
 #include "acsmesh/octree_control_space.hpp"
 #include "acsmesh/reference_geometry.hpp"
+#include "mesh/free_heap_pages.hpp"
 
 namespace acsmesh {
 
 namespace {
-
-// Hands the whole free pages of the heap back to the system. The stages before the remesh free
-// large temporaries (the polygon soup, the metric sources, the octree's build lists) in pieces
-// that glibc keeps resident; on bunny_loop2 that is ~90 MB under the remesh's peak.
-void release_free_heap_pages() {
-#if defined(__GLIBC__)
-  malloc_trim(0);
-#endif
-}
 
 using Clock = std::chrono::steady_clock;
 using StageTimes = std::vector<std::pair<std::string, double>>;
@@ -102,10 +91,17 @@ void count_features(const InputFeatures& input, const RemeshResult& result, Qual
   for (const auto& c : input.corners) report.corners_kept += output_corners.count(c);
 }
 
-// The stages from triangulation on. done_with_prepared is called once nothing reads prepared
-// any more (the reference geometry is built); the pipeline frees the mesh there.
-RemeshOutcome remesh_stages(const PreparedMesh& prepared,
-                            const std::function<void()>& done_with_prepared,
+// What the stages after the control space may release of a prepared mesh they do not own:
+// its face normals once the reference patches are fitted (nothing reads them after), and the
+// whole mesh once it is triangulated. The pipeline frees both; a caller that keeps the mesh
+// (the service's sessions) passes no-ops.
+struct PreparedRelease {
+  std::function<void()> face_normals = [] {};
+  std::function<void()> mesh = [] {};
+};
+
+// The stages from the reference patches on.
+RemeshOutcome remesh_stages(const PreparedMesh& prepared, const PreparedRelease& release,
                             const ControlSpace& control_space, const PipelineParameters& p,
                             const PipelineProgress& progress);
 
@@ -222,14 +218,12 @@ RemeshOutcome remesh_with_control_space(const PreparedMesh& prepared,
                                         const ControlSpace& control_space,
                                         const PipelineParameters& p,
                                         const PipelineProgress& progress) {
-  return remesh_stages(
-      prepared, [] {}, control_space, p, progress);
+  return remesh_stages(prepared, PreparedRelease{}, control_space, p, progress);
 }
 
 namespace {
 
-RemeshOutcome remesh_stages(const PreparedMesh& prepared,
-                            const std::function<void()>& done_with_prepared,
+RemeshOutcome remesh_stages(const PreparedMesh& prepared, const PreparedRelease& release,
                             const ControlSpace& control_space, const PipelineParameters& p,
                             const PipelineProgress& progress) {
   p.validate();
@@ -237,28 +231,36 @@ RemeshOutcome remesh_stages(const PreparedMesh& prepared,
   const StageReporter reporter(progress);
   RemeshOutcome out;
   auto t0 = Clock::now();
-  reporter.report(PipelineStage::kTriangulate, 0.0);
+  reporter.report(PipelineStage::kReference, 0.0);
   release_free_heap_pages();
+  // The patches first, from the prepared mesh alone: it is then freed before the triangulated
+  // copy is indexed, and its face normals before that copy is made (on bunny_loop2 the
+  // prepared mesh, the start mesh and the patches side by side were the memory peak).
+  ReferencePatches patches(prepared, control_space);
+  release.face_normals();
+  double reference_seconds = seconds_since(t0);
+  const double diagonal = prepared.diagonal;
+  const InputFeatures features = input_features(prepared);
   std::optional<ReferenceGeometry> reference;
-  InputFeatures features;
   {
     // Scoped: the remesh edits the start mesh itself, and the mesh it leaves is dropped here.
     // (OpenMesh meshes cannot be moved, std::move copies them, so no copy is kept beside it.)
+    t0 = Clock::now();
+    reporter.report(PipelineStage::kTriangulate, 0.0);
     TriangulatedMesh start = triangulate_polygons(prepared);
-    out.quality.stage_seconds.emplace_back(to_string(PipelineStage::kTriangulate),
-                                           seconds_since(t0));
+    release.mesh();  // prepared is not read from here on
+    release_free_heap_pages();
+    const double triangulate_seconds = seconds_since(t0);
 
     t0 = Clock::now();
-    reporter.report(PipelineStage::kReference, 0.0);
-    // Read before the reference frees prepared, once its patches are fitted (on bunny_loop2
-    // the BVH and vertex lists built after would have been the memory peak beside it).
-    const double diagonal = prepared.diagonal;
-    features = input_features(prepared);
-    reference.emplace(prepared, start, control_space, ReferenceOptions{}, [&] {
-      done_with_prepared();  // prepared is not read from here on
-      release_free_heap_pages();
-    });
-    out.quality.stage_seconds.emplace_back(to_string(PipelineStage::kReference), seconds_since(t0));
+    reference.emplace(std::move(patches), start);
+    // The BVH's build arrays (27 MB of centroids on bunny_loop2) are freed in pieces that glibc
+    // keeps resident under the remesh state's arrays.
+    release_free_heap_pages();
+    reference_seconds += seconds_since(t0);
+    out.quality.stage_seconds.emplace_back(to_string(PipelineStage::kReference), reference_seconds);
+    out.quality.stage_seconds.emplace_back(to_string(PipelineStage::kTriangulate),
+                                           triangulate_seconds);
     // Only the reference reads the triangles' polygons: 4.4 MB on bunny_loop2, through the peak.
     std::vector<std::uint32_t>().swap(start.face_polygon);
     RemeshParameters rp = p.remesh;
@@ -313,8 +315,9 @@ PipelineOutput run_remesh_pipeline(PolygonSoup soup, const PipelineParameters& p
   // peak 344 -> 253 MB once they are handed back.
   release_free_heap_pages();
   out.control_space = build_control_space(*prepared, p, &times, &out.sources);
-  out.outcome = remesh_stages(
-      *prepared, [&] { prepared.reset(); }, *out.control_space, p, progress);
+  const PreparedRelease release{[&] { prepared->mesh.release_face_normals(); },
+                                [&] { prepared.reset(); }};
+  out.outcome = remesh_stages(*prepared, release, *out.control_space, p, progress);
   StageTimes& later = out.outcome.quality.stage_seconds;
   times.insert(times.end(), later.begin(), later.end());
   later = std::move(times);
