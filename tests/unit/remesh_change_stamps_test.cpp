@@ -2,12 +2,24 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <limits>
+
 #include "remesh/change_stamps.hpp"
 
 namespace acsmesh {
 namespace {
 
 using remesh_ops::ChangeStamps;
+
+// Stamps with their failure records, as the flips and the smoothing use them.
+struct RecordingStamps : ChangeStamps {
+  explicit RecordingStamps(TriMesh& mesh,
+                           std::uint32_t last_clock = std::numeric_limits<std::uint32_t>::max())
+      : ChangeStamps(mesh, last_clock) {
+    record_failures();
+  }
+};
 
 // Two triangles a-b-c and b-a-d sharing the edge a-b, plus a vertex e off to the side of c.
 struct TwoTriangles {
@@ -27,16 +39,34 @@ struct TwoTriangles {
   }
 };
 
+// Failure records come only when asked for (the flips and the smoothing ask, on the compacted
+// mesh): before that, nothing is settled and the mesh holds one stamp property, not three.
 TEST(ChangeStamps, NothingIsSettledBeforeItFailed) {
   TwoTriangles t;
+  const std::size_t vertex_properties = t.mesh.n_vprops(), edge_properties = t.mesh.n_eprops();
   ChangeStamps stamps(t.mesh);
+  EXPECT_EQ(t.mesh.n_vprops(), vertex_properties + 1);
+  EXPECT_EQ(t.mesh.n_eprops(), edge_properties);
+  EXPECT_FALSE(stamps.recording_failures());
   EXPECT_FALSE(stamps.vertex_settled(t.a));
   EXPECT_FALSE(stamps.edge_settled(t.shared));
+  stamps.record_failures();
+  stamps.record_failures();  // once only
+  EXPECT_EQ(t.mesh.n_vprops(), vertex_properties + 2);
+  EXPECT_EQ(t.mesh.n_eprops(), edge_properties + 1);
+  EXPECT_FALSE(stamps.vertex_settled(t.a));
+  EXPECT_FALSE(stamps.edge_settled(t.shared));
+  stamps.vertex_failed(t.a);
+  stamps.edge_failed(t.shared);
+  EXPECT_TRUE(stamps.vertex_settled(t.a));
+  EXPECT_TRUE(stamps.edge_settled(t.shared));
+  stamps.remove_properties();
+  EXPECT_FALSE(stamps.recording_failures());
 }
 
 TEST(ChangeStamps, AFailureStaysSettledUntilSomethingItReadsChanges) {
   TwoTriangles t;
-  ChangeStamps stamps(t.mesh);
+  RecordingStamps stamps(t.mesh);
   stamps.vertex_failed(t.a);
   stamps.edge_failed(t.shared);
   EXPECT_TRUE(stamps.vertex_settled(t.a));
@@ -63,7 +93,7 @@ TEST(ChangeStamps, AFailureStaysSettledUntilSomethingItReadsChanges) {
 // it, and a test computed ahead before the restart must not count as still right.
 TEST(ChangeStamps, TheClockRestartForgetsEveryFailureAndMoment) {
   TwoTriangles t;
-  ChangeStamps stamps(t.mesh, /*last_clock=*/6);
+  RecordingStamps stamps(t.mesh, /*last_clock=*/6);
   for (int i = 0; i < 4; ++i) stamps.tick();
   stamps.vertex_failed(t.a);  // at clock 5
   stamps.edge_failed(t.shared);
@@ -86,7 +116,7 @@ TEST(ChangeStamps, TheClockRestartForgetsEveryFailureAndMoment) {
 
 TEST(ChangeStamps, AChangeStampedBeforeTheFailureDoesNotUnsettleIt) {
   TwoTriangles t;
-  ChangeStamps stamps(t.mesh);
+  RecordingStamps stamps(t.mesh);
   stamps.tick();
   stamps.changed(t.b);
   stamps.vertex_failed(t.a);  // the test saw b's change
@@ -98,7 +128,7 @@ TEST(ChangeStamps, AChangeStampedBeforeTheFailureDoesNotUnsettleIt) {
 
 TEST(ChangeStamps, ARingChangeReachesTheNeighboursAndRetryForgets) {
   TwoTriangles t;
-  ChangeStamps stamps(t.mesh);
+  RecordingStamps stamps(t.mesh);
   stamps.vertex_failed(t.a);
   stamps.edge_failed(t.shared);
   stamps.tick();
@@ -115,7 +145,7 @@ TEST(ChangeStamps, StampsFollowTheHandlesThroughGarbageCollection) {
   t.mesh.request_vertex_status();
   t.mesh.request_edge_status();
   t.mesh.request_face_status();
-  ChangeStamps stamps(t.mesh);
+  RecordingStamps stamps(t.mesh);
   stamps.vertex_failed(t.e);
   t.mesh.delete_vertex(t.a);  // takes d (left isolated) along
   t.mesh.garbage_collection();

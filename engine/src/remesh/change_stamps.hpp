@@ -22,20 +22,31 @@ class ChangeStamps {
                         std::uint32_t last_clock = std::numeric_limits<std::uint32_t>::max())
       : mesh_(mesh), last_clock_(last_clock) {
     mesh_.add_property(changed_);
-    mesh_.add_property(vertex_failed_);
-    mesh_.add_property(edge_failed_);
     give_new_property_room(mesh_, changed_);
-    give_new_property_room(mesh_, vertex_failed_);
-    give_new_property_room(mesh_, edge_failed_);
   }
   ChangeStamps(const ChangeStamps&) = delete;
   ChangeStamps& operator=(const ChangeStamps&) = delete;
 
   void remove_properties() {
     mesh_.remove_property(changed_);
-    mesh_.remove_property(vertex_failed_);
-    mesh_.remove_property(edge_failed_);
+    if (recording_failures()) {
+      mesh_.remove_property(vertex_failed_);
+      mesh_.remove_property(edge_failed_);
+    }
   }
+
+  // Adds the failure records (none recorded yet), once; sweeps that record failures call it
+  // first, not in parallel. Only the flips and the smoothing record failures, and they first
+  // run on the compacted mesh: a record per start-mesh element was 9 MB on bunny_loop2, through
+  // the remesh's memory peak.
+  void record_failures() {
+    if (recording_failures()) return;
+    mesh_.add_property(vertex_failed_);
+    mesh_.add_property(edge_failed_);
+    give_new_property_room(mesh_, vertex_failed_);
+    give_new_property_room(mesh_, edge_failed_);
+  }
+  bool recording_failures() const { return vertex_failed_.is_valid(); }
 
   // Starts a new change: every stamp given until the next tick is later than every failure
   // recorded before this call. Not thread-safe; parallel sweeps tick once before each batch
@@ -69,10 +80,11 @@ class ChangeStamps {
     return then.restarts == restarts_ && stamp(v) <= then.clock;
   }
 
-  // A failed test of v that reads only v and its neighbours.
+  // A failed test of v that reads only v and its neighbours (after record_failures()).
   void vertex_failed(OpenMesh::VertexHandle v) { mesh_.property(vertex_failed_, v) = clock_; }
   void vertex_retry(OpenMesh::VertexHandle v) { mesh_.property(vertex_failed_, v) = kNever; }
   bool vertex_settled(OpenMesh::VertexHandle v) const {
+    if (!recording_failures()) return false;
     const std::uint32_t failed = mesh_.property(vertex_failed_, v);
     if (failed == kNever || stamp(v) > failed) return false;
     for (auto w : mesh_.vv_range(v)) {
@@ -81,10 +93,12 @@ class ChangeStamps {
     return true;
   }
 
-  // A failed test of e that reads only its ends and the opposite vertices of its triangles.
+  // A failed test of e that reads only its ends and the opposite vertices of its triangles
+  // (after record_failures()).
   void edge_failed(OpenMesh::EdgeHandle e) { mesh_.property(edge_failed_, e) = clock_; }
   void edge_retry(OpenMesh::EdgeHandle e) { mesh_.property(edge_failed_, e) = kNever; }
   bool edge_settled(OpenMesh::EdgeHandle e) const {
+    if (!recording_failures()) return false;
     const std::uint32_t failed = mesh_.property(edge_failed_, e);
     return failed != kNever && !edge_changed_after(e, failed);
   }
@@ -92,11 +106,11 @@ class ChangeStamps {
  private:
   static constexpr std::uint32_t kNever = 0;  // no failure recorded: test it
   void restart() {
-    for (auto v : mesh_.vertices()) {
-      mesh_.property(changed_, v) = 0;
-      mesh_.property(vertex_failed_, v) = kNever;
+    for (auto v : mesh_.vertices()) mesh_.property(changed_, v) = 0;
+    if (recording_failures()) {
+      for (auto v : mesh_.vertices()) mesh_.property(vertex_failed_, v) = kNever;
+      for (auto e : mesh_.edges()) mesh_.property(edge_failed_, e) = kNever;
     }
-    for (auto e : mesh_.edges()) mesh_.property(edge_failed_, e) = kNever;
     clock_ = 1;
     ++restarts_;
   }

@@ -49,6 +49,7 @@ enum class Judged : std::uint8_t { kSkip, kNo, kYes };  // kSkip: not testable
 
 std::size_t flip_edges(RemeshState& s) {
   TriMesh& m = s.mesh;
+  s.stamps.record_failures();
   // Valences and face α are looked up several times per edge and sweep: kept per vertex/face
   // here and updated by each flip (no vertex moves while flipping).
   std::vector<int> valence(m.n_vertices());

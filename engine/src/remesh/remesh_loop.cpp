@@ -13,6 +13,7 @@
 #include "acsmesh/polygon_triangulation.hpp"
 #include "acsmesh/prepared_mesh.hpp"
 #include "acsmesh/remesher.hpp"
+#include "mesh/free_heap_pages.hpp"
 #include "remesh/chord_bound_cache.hpp"
 #include "remesh/loop_convergence.hpp"
 #include "remesh/remesh_state.hpp"
@@ -228,6 +229,8 @@ RemeshResult remesh(TriangulatedMesh&& start, const ReferenceGeometry& reference
   }
   remesh_ops::RemeshState s(start.mesh, reference, cs, params);
   remesh_ops::initialise_from_start(s, start);
+  // Its scratch (a mark per face) is freed where the state's arrays cannot reuse it.
+  release_free_heap_pages();
   // The state holds the flags from here on (2.2 MB on bunny_loop2, through the memory peak).
   std::vector<std::uint8_t>().swap(start.edge_flags);
   std::vector<std::uint8_t>().swap(start.vertex_flags);
@@ -251,7 +254,9 @@ RemeshResult remesh(TriangulatedMesh&& start, const ReferenceGeometry& reference
     stats.seconds_collapse += seconds_since(t0);
     // Compacted before the flips: they and the smoothing size their arrays by the mesh's
     // element counts, which after bunny_loop2's first collapses are 95 % deleted elements
-    // (those arrays were the remesh's memory peak, 284 -> 275 MB, and cost 0.09 s).
+    // (those arrays were the remesh's memory peak, 284 -> 275 MB, and cost 0.09 s). The
+    // collapses' queues are handed back first: the compaction's handle maps came on top of them.
+    if (s.deleted_since_compact) release_free_heap_pages();
     s.compact();
     within_pass(0.4);
     t0 = Clock::now();

@@ -170,6 +170,7 @@ bool smooth_vertex(RemeshState& s, OpenMesh::VertexHandle v, FaceAlphaCache& cac
 }  // namespace
 
 std::size_t smooth_vertices(RemeshState& s, ChordBoundCache* chord_bounds) {
+  s.stamps.record_failures();
   FaceAlphaCache cache;
   cache.alpha.assign(s.mesh.n_faces(), std::numeric_limits<double>::quiet_NaN());
   tbb::combinable<std::size_t> moves([] { return std::size_t{0}; });
