@@ -13,8 +13,8 @@
 
 namespace acsmesh::prep {
 
-void build_halfedge_mesh(const FlatMesh& flat, const EdgeTable& table,
-                         const std::vector<std::uint8_t>& orientation_cut, PreparedMesh& out) {
+void build_halfedge_mesh(const FlatMesh& flat, EdgeTable table,
+                         std::vector<std::uint8_t> orientation_cut, PreparedMesh& out) {
   const std::size_t nc = flat.corners.size();
   const std::size_t nf = flat.num_faces();
   const std::size_t np = flat.points.size();
@@ -33,6 +33,16 @@ void build_halfedge_mesh(const FlatMesh& flat, const EdgeTable& table,
       mate[d] = c;
     }
   }
+  // The corners along edges with > 2 faces: all the table is read for from here on.
+  std::vector<bool> on_non_manifold_edge(nc, false);
+  for (std::size_t e = 0; e < table.num_edges(); ++e) {
+    if (table.count(e) <= 2) continue;
+    for (std::uint32_t k = table.edge_start[e]; k < table.edge_start[e + 1]; ++k) {
+      on_non_manifold_edge[table.edge_corners[k]] = true;
+    }
+  }
+  table = EdgeTable();
+  std::vector<std::uint8_t>().swap(orientation_cut);
 
   // One vertex per fan: rotate around a corner's point via next(mate(c)), back via
   // mate(prev(c)). The first fan of a point keeps the point's index.
@@ -90,7 +100,7 @@ void build_halfedge_mesh(const FlatMesh& flat, const EdgeTable& table,
       he[mate[c]] = h1.idx();
     } else {
       out.edge_flags[e] = kEdgeBoundary;
-      if (table.count(table.corner_edge[c]) > 2) out.edge_flags[e] |= kEdgeNonManifold;
+      if (on_non_manifold_edge[c]) out.edge_flags[e] |= kEdgeNonManifold;
     }
     ++e;
   }

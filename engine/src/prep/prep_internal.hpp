@@ -79,8 +79,10 @@ std::vector<std::uint8_t> orient_faces(FlatMesh& mesh, EdgeTable& table, bool or
                                        PrepReport& report);
 
 // Builds the halfedge mesh; every face is kept, non-manifold and cut edges become boundary.
-void build_halfedge_mesh(const FlatMesh& flat, const EdgeTable& table,
-                         const std::vector<std::uint8_t>& orientation_cut, PreparedMesh& out);
+// Takes the edge table and the cuts to free them once the edges are paired, before the mesh's
+// arrays are allocated (on bunny_loop2 the table's 33 MB were preparation's memory peak).
+void build_halfedge_mesh(const FlatMesh& flat, EdgeTable table,
+                         std::vector<std::uint8_t> orientation_cut, PreparedMesh& out);
 
 // Newell normals of the (oriented) flat faces into the mesh's face normal property, whose faces
 // are the flat faces in order (unit or zero).

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "acsmesh/input_error.hpp"
 #include "prep/prep_internal.hpp"
@@ -59,11 +60,10 @@ PreparedMesh prepare_mesh(PolygonSoup soup, const PrepOptions& options) {
   }
 
   {
-    // Scoped: nothing reads the edge table once the halfedge mesh holds the connectivity.
     prep::EdgeTable table = prep::build_edge_table(flat);
-    const std::vector<std::uint8_t> cuts =
+    std::vector<std::uint8_t> cuts =
         prep::orient_faces(flat, table, options.orient_outward, report);
-    prep::build_halfedge_mesh(flat, table, cuts, out);
+    prep::build_halfedge_mesh(flat, std::move(table), std::move(cuts), out);
   }
   out.diagonal = diagonal;
   prep::compute_face_normals(flat, out.mesh);
