@@ -206,6 +206,11 @@ ReferenceGeometry::ReferenceGeometry(ReferencePatches fitted, const Triangulated
   }
   std::vector<std::uint32_t>().swap(polygon_patch);
 
+  // Views d.points and d.triangles (fixed from here on) rather than a second copy of them.
+  // Built before the vertex lists, which then reuse its build arrays' memory (bunny_loop2:
+  // 27 MB of centroids; the stage's memory peak 254 -> 248 MB).
+  d.bvh = std::make_unique<TriangleBvh>(TriangleBvh::viewing(d.points, d.triangles));
+
   d.vertex_triangle_start.assign(tm.n_vertices() + 1, 0);
   for (const auto& t : d.triangles) {
     for (std::uint32_t v : t) ++d.vertex_triangle_start[v + 1];
@@ -221,9 +226,6 @@ ReferenceGeometry::ReferenceGeometry(ReferencePatches fitted, const Triangulated
       for (std::uint32_t v : d.triangles[t]) d.vertex_triangles[fill[v]++] = t;
     }
   }
-
-  // Views d.points and d.triangles (fixed from here on) rather than a second copy of them.
-  d.bvh = std::make_unique<TriangleBvh>(TriangleBvh::viewing(d.points, d.triangles));
 
   d.stats.patches = d.patches.size();
   for (const auto& p : d.patches) d.stats.patches_fitted += p.fitted ? 1 : 0;
