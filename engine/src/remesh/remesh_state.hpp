@@ -16,6 +16,7 @@
 #include "acsmesh/reference_geometry.hpp"
 #include "acsmesh/remesher.hpp"
 #include "acsmesh/triangle_bvh.hpp"
+#include "mesh/stable_compaction.hpp"
 #include "remesh/change_stamps.hpp"
 #include "remesh/packed_symmetric_matrix.hpp"
 
@@ -151,12 +152,13 @@ class RemeshState {
   VertexData make_vertex_data(const Eigen::Vector3d& p, const Eigen::Vector3d& normal,
                               std::uint32_t triangle, std::uint32_t curve,
                               std::uint32_t segment) const;
-  // Compacts the mesh (handles change; properties follow) when something was deleted since the
-  // last time: a compaction walks every element even when there is nothing to remove (2 ms on
-  // camelhead's output, in 7 of the 12 calls; the far-input rounds only split).
+  // Compacts the mesh (handles change; properties follow, the survivors keep their order:
+  // stable_compaction.hpp) when something was deleted since the last time: a compaction walks
+  // every element even when there is nothing to remove (2 ms on camelhead's output, in 7 of the
+  // 12 calls; the far-input rounds only split).
   void compact() {
     if (!deleted_since_compact) return;
-    mesh.garbage_collection();
+    compact_stably(mesh);
     deleted_since_compact = false;
   }
   // Set by whatever deletes elements (collapse_edge); true at first, for a mesh that arrives
