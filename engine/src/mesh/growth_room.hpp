@@ -9,6 +9,7 @@
 #include <cstddef>
 
 #include "acsmesh/mesh_types.hpp"
+#include "mesh/free_heap_pages.hpp"
 
 namespace acsmesh {
 
@@ -24,13 +25,15 @@ inline void reserve_growth_room(TriMesh& m, std::size_t nv, std::size_t ne, std:
 }
 
 // For a property just added (its values are still the defaults): releases its buffer, then
-// reserves one with room, so that the two never coexist.
+// reserves one with room, so that the two never coexist (the released pages go back to the
+// system: glibc kept them resident beside the new buffer, 14 MB on bunny_loop2's start mesh).
 template <class Handle>
 void give_new_property_room(TriMesh& m, Handle h) {
   auto& data = m.property(h).data_vector();
   const std::size_t n = data.size();
   data.clear();
   data.shrink_to_fit();
+  release_free_heap_pages();
   data.reserve(with_growth_room(n));
   data.resize(n);
 }

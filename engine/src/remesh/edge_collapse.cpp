@@ -241,11 +241,15 @@ constexpr std::size_t kChoiceGrain = 64;
 std::size_t collapse_short_edges(RemeshState& s) {
   const std::size_t within_regions = collapse_within_regions(s);
   TriMesh& m = s.mesh;
-  // Reserved for every edge: on a fine start mesh most edges are short, and growing by doubling
-  // would hold the old and new buffers at once at the remesh's memory peak (bunny_loop2: 50 MB
-  // against 27 MB, as pairs). Pages past the entries actually written are never touched.
+  // Reserved for every live edge: on a fine start mesh most edges are short, and growing by
+  // doubling would hold the old and new buffers at once at the remesh's memory peak
+  // (bunny_loop2 without regions: 50 MB against 27 MB, as pairs). Not for every edge: after
+  // the regions' collapses 87 % of the edges are deleted ones, and the live ones' queue fits
+  // in the memory the regions freed (4 MB less at the remesh's peak).
+  std::size_t live_edges = 0;
+  for ([[maybe_unused]] auto e : m.edges()) ++live_edges;  // the range skips deleted edges
   std::vector<QueuedEdge> queue;
-  queue.reserve(m.n_edges());
+  queue.reserve(live_edges);
   for (auto e : m.edges()) {
     if (m.status(e).deleted()) continue;
     const double l = s.edge_length(e);

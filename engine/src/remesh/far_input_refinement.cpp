@@ -28,6 +28,7 @@
 #include <vector>
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
@@ -136,21 +137,22 @@ std::vector<FarPoint> far_input_vertices(const RemeshState& s, const OutputDista
                                          const std::vector<std::uint32_t>* candidates) {
   const auto points = s.ref.input_points();
   const std::size_t n = candidates ? candidates->size() : points.size();
-  std::vector<FarPoint> hit(n, FarPoint{0.0, 0, 0});
+  // Each worker keeps the far ones it finds (a slot per input vertex was 9 MB on bunny_loop2,
+  // at the remesh's memory peak); the sort below puts them in one order for any split of work.
+  tbb::enumerable_thread_specific<std::vector<FarPoint>> found;
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, n, 1024), [&](const tbb::blocked_range<std::size_t>& r) {
+        std::vector<FarPoint>& mine = found.local();
         for (std::size_t k = r.begin(); k != r.end(); ++k) {
           const std::uint32_t i = candidates ? (*candidates)[k] : static_cast<std::uint32_t>(k);
           // Only points beyond the tolerance matter: one triangle within it settles the rest.
           if (output.any_within(points[i], tolerance * tolerance)) continue;
           const auto [distance, face] = output.nearest(points[i]);
-          hit[k] = FarPoint{distance, i, face};
+          if (distance > tolerance) mine.push_back(FarPoint{distance, i, face});
         }
       });
   std::vector<FarPoint> far;
-  for (const FarPoint& f : hit) {
-    if (f.distance > tolerance) far.push_back(f);
-  }
+  for (const auto& mine : found) far.insert(far.end(), mine.begin(), mine.end());
   std::sort(far.begin(), far.end(), [](const FarPoint& x, const FarPoint& y) {
     return x.distance != y.distance ? x.distance > y.distance : x.input_vertex < y.input_vertex;
   });
