@@ -6,6 +6,7 @@
 //                              [--samples N] FILE
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -54,6 +55,14 @@ double status_mb(const std::string& key) {
 double high_water_mb() {
   return status_mb("VmHWM:");
 }
+// Starts VmHWM again from the resident memory now (Linux: "5" to /proc/self/clear_refs), so
+// that the next reading is the peak within one stage. False where that is not allowed.
+bool reset_high_water() {
+  std::ofstream clear("/proc/self/clear_refs");
+  clear << "5";
+  clear.flush();
+  return static_cast<bool>(clear);
+}
 
 }  // namespace
 
@@ -78,15 +87,25 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   const auto t0 = std::chrono::steady_clock::now();
-  // Peak memory when each stage starts (the stage before it ends there).
+  // Peak memory within each stage (the high-water mark is reset when one starts and read when
+  // the next does), and what was resident when it started.
   struct StageMemory {
     acsmesh::PipelineStage stage;
     double peak_mb, resident_mb;
   };
   std::vector<StageMemory> peaks;
+  double reading_peak_mb = 0.0;
+  bool per_stage = true;
   const auto progress = [&](acsmesh::PipelineStage stage, double) {
     if (peaks.empty() || peaks.back().stage != stage) {
-      peaks.push_back({stage, high_water_mb(), status_mb("VmRSS:")});
+      const double peak = high_water_mb();
+      if (peaks.empty()) {
+        reading_peak_mb = peak;
+      } else {
+        peaks.back().peak_mb = peak;
+      }
+      peaks.push_back({stage, 0.0, status_mb("VmRSS:")});
+      per_stage = reset_high_water() && per_stage;
     }
     return true;
   };
@@ -104,16 +123,23 @@ int main(int argc, char** argv) {
     std::printf("  %-14s %8.3f s\n", stage.c_str(), seconds);
     (stage == "quality" ? quality : pipeline) += seconds;
   }
-  std::printf("  peak memory at the start of each stage:");
-  for (const auto& m : peaks) std::printf(" %s %.0f MB,", acsmesh::to_string(m.stage), m.peak_mb);
-  std::printf(" end %.0f MB\n", high_water_mb());
+  if (!peaks.empty()) peaks.back().peak_mb = high_water_mb();
+  double run_peak_mb = std::max(reading_peak_mb, peak_rss_mb());
+  std::printf(per_stage ? "  peak memory within each stage: reading %.0f MB,"
+                        : "  peak memory so far at the end of each stage: reading %.0f MB,",
+              reading_peak_mb);
+  for (const auto& m : peaks) {
+    std::printf(" %s %.0f MB,", acsmesh::to_string(m.stage), m.peak_mb);
+    run_peak_mb = std::max(run_peak_mb, m.peak_mb);
+  }
+  std::printf("\n");
   std::printf("  resident at the start of each stage:");
   for (const auto& m : peaks) {
     std::printf(" %s %.0f MB,", acsmesh::to_string(m.stage), m.resident_mb);
   }
   std::printf(" end %.0f MB\n", status_mb("VmRSS:"));
   std::printf("  pipeline (without quality) %.3f s, wall incl. reading %.3f s, peak %.0f MB\n",
-              pipeline, wall - quality, peak_rss_mb());
+              pipeline, wall - quality, run_peak_mb);
   std::printf(
       "  output %zu triangles, %.0f triangles/s; Hausdorff %.3f %% of D (%zu + %zu samples)\n",
       triangles, triangles / pipeline, 100.0 * q.hausdorff, q.samples_forward, q.samples_backward);
@@ -135,7 +161,7 @@ int main(int argc, char** argv) {
         "  vs mmgs -hausd 1e-3: triangles %.0f (ours/mmgs %.2f), Hausdorff %.3f %% (ours %.3f %%), "
         "time %.2f s (ours/mmgs %.2f), memory %.0f MB (ours/mmgs %.2f)\n",
         m.triangles, triangles / m.triangles, m.hausdorff_percent, 100.0 * q.hausdorff, m.seconds,
-        (wall - quality) / m.seconds, m.megabytes, peak_rss_mb() / m.megabytes);
+        (wall - quality) / m.seconds, m.megabytes, run_peak_mb / m.megabytes);
   }
   return 0;
 }
