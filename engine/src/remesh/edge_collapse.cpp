@@ -239,7 +239,12 @@ constexpr std::size_t kChoiceGrain = 64;
 }  // namespace
 
 std::size_t collapse_short_edges(RemeshState& s) {
-  const std::size_t within_regions = collapse_within_regions(s);
+  // Twice: the second cut counts only the vertices the first left, so its borders fall
+  // elsewhere and it takes most of the edges the first left along its borders (bunny_loop2:
+  // 39 830 more collapses in parallel; the sweep then makes 19 061 from 58 605 entries, not
+  // 58 601 from 173 317).
+  std::size_t within_regions = collapse_within_regions(s);
+  if (within_regions > 0) within_regions += collapse_within_regions(s);
   TriMesh& m = s.mesh;
   // Reserved for every live edge: on a fine start mesh most edges are short, and growing by
   // doubling would hold the old and new buffers at once at the remesh's memory peak
