@@ -234,9 +234,10 @@ std::size_t refine_far_input(RemeshState& s, double min_alpha, FarInputRecord* r
   if (!(tolerance > 0)) return 0;
   TriMesh& m = s.mesh;
   std::size_t splits = 0;
-  // Each input vertex's distance in the previous round (infinity: not far then).
-  std::vector<double> previous(s.ref.input_points().size(),
-                               std::numeric_limits<double>::infinity());
+  // The far input vertices of the previous round and their distances, by vertex (the others
+  // were not far then): a distance per input vertex was 4.5 MB on bunny_loop2, at the remesh's
+  // memory peak.
+  std::vector<std::pair<std::uint32_t, double>> previous;
   std::vector<std::uint32_t> candidates;
   bool measure_all = true;
   std::optional<OutputDistances> output;
@@ -279,10 +280,19 @@ std::size_t refine_far_input(RemeshState& s, double min_alpha, FarInputRecord* r
     measure_all = false;
     std::vector<char> stalled(far.size(), 0);
     for (std::size_t i = 0; i < far.size(); ++i) {
-      stalled[i] = far[i].distance > kStalled * previous[far[i].input_vertex];
+      const std::uint32_t v = far[i].input_vertex;
+      const auto it = std::lower_bound(previous.begin(), previous.end(), v,
+                                       [](const auto& entry, std::uint32_t key) {
+                                         return entry.first < key;
+                                       });
+      const double before = it != previous.end() && it->first == v
+                                ? it->second
+                                : std::numeric_limits<double>::infinity();
+      stalled[i] = far[i].distance > kStalled * before;
     }
-    std::fill(previous.begin(), previous.end(), std::numeric_limits<double>::infinity());
-    for (const FarPoint& f : far) previous[f.input_vertex] = f.distance;
+    previous.clear();
+    for (const FarPoint& f : far) previous.emplace_back(f.input_vertex, f.distance);
+    std::sort(previous.begin(), previous.end());
     if (s.p.max_vertices > 0 && m.n_vertices() + far.size() > s.p.max_vertices) break;
     std::vector<char> touched(m.n_faces(), 0);
     std::size_t round_splits = 0;
