@@ -40,6 +40,7 @@ class ScrambledSourceStream {
   void finish();
 
  private:
+  void flush();  // scrambles and inserts the window, then empties it
   Insert insert_;
   std::vector<MetricSource> window_;
 };

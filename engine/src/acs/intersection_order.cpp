@@ -39,16 +39,15 @@ void ScrambledSourceStream::add(std::span<const MetricSource> piece) {
     const std::size_t take = std::min(piece.size(), kIntersectionWindow - window_.size());
     window_.insert(window_.end(), piece.begin(), piece.begin() + static_cast<std::ptrdiff_t>(take));
     piece = piece.subspan(take);
-    if (window_.size() == kIntersectionWindow) {
-      scramble_window(window_);
-      insert_(window_);
-      window_.clear();
-    }
+    if (window_.size() == kIntersectionWindow) flush();
   }
 }
 
 void ScrambledSourceStream::finish() {
-  if (window_.empty()) return;
+  if (!window_.empty()) flush();
+}
+
+void ScrambledSourceStream::flush() {
   scramble_window(window_);
   insert_(window_);
   window_.clear();
