@@ -21,9 +21,9 @@ class ChordBoundCache {
   using Bounds = std::array<double, 3>;  // by kChordGuardFractions, from the end named
 
   // Starts an empty cache for the mesh as it is (no edges are added while it is in use), unless
-  // most of its edges are deleted ones awaiting compaction: the entries are by edge index, and
-  // bunny_loop2's first pass smooths 54 k edges among 1.67 M (33 MB of entries, 31 MB more
-  // peak memory for 40 ms less smoothing). Without a cache every guard point is walked.
+  // most of its edges are deleted ones awaiting compaction: the entries are by edge index (a
+  // mesh of 54 k edges among 1.67 M would take 33 MB). The loop compacts before it smooths, so
+  // there the cache is always kept. Without a cache every guard point is walked.
   void begin(const TriMesh& m) {
     std::size_t live = 0;
     for (auto e : m.edges()) live += m.status(e).deleted() ? 0 : 1;
