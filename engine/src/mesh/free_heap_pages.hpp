@@ -1,8 +1,8 @@
 #pragma once
 // Hands the whole free pages of the heap back to the system. A stage that frees large arrays
 // leaves them in the heap as free chunks that stay resident, and glibc reuses a chunk only for
-// an allocation that fits in it: on bunny_loop2 the remesh's first compaction allocated its
-// 18 MB of handle maps beside 20 MB of such chunks, at the remesh's memory peak.
+// an allocation that fits in it: on bunny_loop2 OpenMesh's compaction (before compact_stably)
+// allocated its 18 MB of handle maps beside 20 MB of such chunks, at the remesh's memory peak.
 
 #if defined(__GLIBC__)
 #include <malloc.h>

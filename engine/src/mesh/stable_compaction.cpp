@@ -45,6 +45,17 @@ void copy_properties(PropIterator begin, PropIterator end, std::size_t from, std
   }
 }
 
+// Calls move(i, rank(i)) for each survivor i whose index changes, in increasing i: each moves
+// down (never up), so no survivor is overwritten before it has moved.
+template <typename Move>
+void move_survivors(const LiveRank& rank, std::size_t n, Move&& move) {
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!rank.live(i)) continue;
+    const auto to = static_cast<std::size_t>(rank(i));
+    if (to != i) move(i, to);
+  }
+}
+
 }  // namespace
 
 void compact_stably(TriMesh& m) {
@@ -61,29 +72,25 @@ void compact_stably(TriMesh& m) {
     return !m.status(OpenMesh::FaceHandle(static_cast<int>(i))).deleted();
   });
 
-  // Each survivor moves down to its rank (never up, so no survivor is overwritten before it
-  // moves), with its properties.
-  for (std::size_t i = 0; i < m.n_vertices(); ++i) {
-    const int to = vertex_rank.live(i) ? vertex_rank(i) : -1;
-    if (to < 0 || static_cast<std::size_t>(to) == i) continue;
-    m.vertex(OpenMesh::VertexHandle(to)) = m.vertex(OpenMesh::VertexHandle(static_cast<int>(i)));
-    copy_properties(m.vprops_begin(), m.vprops_end(), i, static_cast<std::size_t>(to));
-  }
-  for (std::size_t i = 0; i < m.n_edges(); ++i) {
-    const int to = edge_rank.live(i) ? edge_rank(i) : -1;
-    if (to < 0 || static_cast<std::size_t>(to) == i) continue;
-    m.edge(OpenMesh::EdgeHandle(to)) = m.edge(OpenMesh::EdgeHandle(static_cast<int>(i)));
-    copy_properties(m.eprops_begin(), m.eprops_end(), i, static_cast<std::size_t>(to));
+  // Each survivor moves to its rank with its properties.
+  move_survivors(vertex_rank, m.n_vertices(), [&](std::size_t i, std::size_t to) {
+    m.vertex(OpenMesh::VertexHandle(static_cast<int>(to))) =
+        m.vertex(OpenMesh::VertexHandle(static_cast<int>(i)));
+    copy_properties(m.vprops_begin(), m.vprops_end(), i, to);
+  });
+  move_survivors(edge_rank, m.n_edges(), [&](std::size_t i, std::size_t to) {
+    m.edge(OpenMesh::EdgeHandle(static_cast<int>(to))) =
+        m.edge(OpenMesh::EdgeHandle(static_cast<int>(i)));
+    copy_properties(m.eprops_begin(), m.eprops_end(), i, to);
     for (std::size_t side = 0; side < 2; ++side) {
       copy_properties(m.hprops_begin(), m.hprops_end(), 2 * i + side, 2 * to + side);
     }
-  }
-  for (std::size_t i = 0; i < m.n_faces(); ++i) {
-    const int to = face_rank.live(i) ? face_rank(i) : -1;
-    if (to < 0 || static_cast<std::size_t>(to) == i) continue;
-    m.face(OpenMesh::FaceHandle(to)) = m.face(OpenMesh::FaceHandle(static_cast<int>(i)));
-    copy_properties(m.fprops_begin(), m.fprops_end(), i, static_cast<std::size_t>(to));
-  }
+  });
+  move_survivors(face_rank, m.n_faces(), [&](std::size_t i, std::size_t to) {
+    m.face(OpenMesh::FaceHandle(static_cast<int>(to))) =
+        m.face(OpenMesh::FaceHandle(static_cast<int>(i)));
+    copy_properties(m.fprops_begin(), m.fprops_end(), i, to);
+  });
   m.resize(vertex_rank.live_count(), edge_rank.live_count(), face_rank.live_count());
 
   // The moved elements still name their neighbours by old index; each reads only its own

@@ -255,7 +255,9 @@ RemeshResult remesh(TriangulatedMesh&& start, const ReferenceGeometry& reference
     // Compacted before the flips: they and the smoothing size their arrays by the mesh's
     // element counts, which after bunny_loop2's first collapses are 95 % deleted elements
     // (those arrays were the remesh's memory peak, 284 -> 275 MB, and cost 0.09 s). The
-    // collapses' queues are handed back first: the compaction's handle maps came on top of them.
+    // collapses' queues and regions are handed back first, before anything is allocated again
+    // (OpenMesh's garbage_collection, used before compact_stably, put 18 MB of handle maps on
+    // top of them).
     if (s.deleted_since_compact) release_free_heap_pages();
     s.compact();
     within_pass(0.4);
