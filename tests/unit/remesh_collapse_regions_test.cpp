@@ -1,7 +1,8 @@
 // Collapses within regions (collapse_within_regions.cpp): the wavy plate (8 281 vertices) cut
-// into regions of 512 vertices, whose deep edges are collapsed region by region in parallel.
-// The result must not depend on the thread count, the regions' collapses must keep the
-// Hausdorff guard's promise, and the sweep with regions must collapse about as much as without.
+// into regions of 512 vertices (or of an eighth of its vertices under the default cap), whose
+// deep edges are collapsed region by region in parallel. The result must not depend on the thread
+// count, the regions' collapses must keep the Hausdorff guard's promise, and the sweep with regions
+// must collapse about as much as without.
 
 #include <gtest/gtest.h>
 
@@ -39,8 +40,8 @@ RegionRun run_with_regions(std::size_t per_region, int threads, double hausdorff
   return r;
 }
 
-RegionRun regions_only(int threads, double hausdorff) {
-  return run_with_regions(kRegionVertices, threads, hausdorff, [](remesh_ops::RemeshState& s) {
+RegionRun regions_only(int threads, double hausdorff, std::size_t per_region = kRegionVertices) {
+  return run_with_regions(per_region, threads, hausdorff, [](remesh_ops::RemeshState& s) {
     return remesh_ops::collapse_within_regions(s);
   });
 }
@@ -59,6 +60,18 @@ TEST(RemeshCollapseRegions, TheRegionsGiveTheSameMeshForAnyThreadCount) {
   EXPECT_EQ(one.boundary_loops, 1);
   testing::expect_same_run(regions_only(2, 0.0).run, one.run);
   testing::expect_same_run(regions_only(4, 0.0).run, one.run);
+}
+
+TEST(RemeshCollapseRegions, AMeshUnderFourTimesTheCapIsStillCutIntoEighths) {
+  // The default cap (16 384 vertices) is about twice the plate: its regions hold an eighth of
+  // the live vertices instead, so the plate still collapses in parallel.
+  const std::size_t cap = RemeshParameters{}.collapse_region_vertices;
+  ASSERT_GT(4 * cap, 8281u);
+  const RegionRun one = regions_only(1, 0.0, cap);
+  ASSERT_GT(one.run.count, 2000u);
+  EXPECT_EQ(one.euler, 1);
+  EXPECT_EQ(one.boundary_loops, 1);
+  testing::expect_same_run(regions_only(2, 0.0, cap).run, one.run);
 }
 
 TEST(RemeshCollapseRegions, TheRegionsKeepTheHausdorffGuard) {

@@ -37,9 +37,11 @@ struct RemeshParameters {
   // InputError(kTooLarge) before splitting: sizes far below the mesh's scale (a tiny h_max)
   // would otherwise grow the mesh up to 4x per pass until memory runs out.
   std::size_t max_vertices = 0;
-  // Vertices a region holds when the collapse sweep first collapses within regions, in
-  // parallel (collapse_within_regions.cpp, decision 0008), on meshes of at least four such
-  // regions; 0 turns it off. Not a parameter of the paper: the benchmarks compare both.
+  // Most vertices a region holds when the collapse sweep first collapses within regions, in
+  // parallel (collapse_within_regions.cpp, decision 0008). A region holds an eighth of the live
+  // vertices, at least 1 024 (or this cap when smaller) and at most this cap, and a mesh of
+  // fewer than four regions is not cut; 0 turns it off. Not a parameter of the paper: the
+  // benchmarks compare both.
   std::size_t collapse_region_vertices = 16384;
 
   // Throws InputError(kInvalidParameter, "remesh parameters", <field>) when inconsistent.

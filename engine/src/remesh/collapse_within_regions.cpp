@@ -125,12 +125,23 @@ void queue_region(const RemeshState& s, const Regions& r, std::size_t k,
   std::sort(queue.begin(), queue.end());
 }
 
+// An eighth of the live vertices a region, within [kSmallestRegion, cap]: meshes too small for
+// regions of the cap still get eight (bunny, 35 k vertices: collapses 0.133 -> 0.08 s), and
+// regions under kSmallestRegion would leave too many edges beside their borders to the sweep.
+constexpr std::size_t kSmallestRegion = 1024;
+
+std::size_t region_vertices(std::size_t live, std::size_t cap) {
+  return std::min(cap, std::max(live / 8, kSmallestRegion));
+}
+
 }  // namespace
 
 std::size_t collapse_within_regions(RemeshState& s) {
   TriMesh& m = s.mesh;
-  const std::size_t per_region = s.collapse_region_vertices;
-  if (per_region == 0 || m.n_vertices() < 4 * per_region) return 0;
+  std::size_t live = 0;
+  for ([[maybe_unused]] auto v : m.vertices()) ++live;  // the range skips deleted vertices
+  const std::size_t per_region = region_vertices(live, s.collapse_region_vertices);
+  if (per_region == 0 || live < 4 * per_region) return 0;
   const Regions regions = cut_into_regions(s, per_region);
   if (regions.count() < 4) return 0;
 
