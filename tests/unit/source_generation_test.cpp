@@ -224,6 +224,26 @@ TEST(SourceGeneration, T1FaceSourcesMatchAnalyticMetric) {
   }
 }
 
+// δ_T between the INT fields built from two source sets, at every face centre.
+std::vector<double> field_difference(const PreparedMesh& prepared, const CurvatureSizing& sizing,
+                                     const GeneratedSources& a, const GeneratedSources& b) {
+  ControlSpaceParameters cp;
+  cp.h_min = sizing.h_min;
+  cp.h_max = sizing.h_max;
+  OctreeControlSpace from_a(bounding_box(prepared.mesh), cp);
+  OctreeControlSpace from_b(bounding_box(prepared.mesh), cp);
+  from_a.build(a.sources, BuildMethod::kIntersection);
+  from_b.build(b.sources, BuildMethod::kIntersection);
+  std::vector<double> delta;
+  for (auto f : prepared.mesh.faces()) {
+    const Eigen::Vector3d c = face_centroid(prepared.mesh, f);
+    delta.push_back(nonconformity_length_form(from_a.metric_at(c), from_b.metric_at(c)));
+  }
+  std::printf("field at the face centres: delta_T median %.4f p95 %.4f max %.3f\n",
+              quantile(delta, 0.5), quantile(delta, 0.95), quantile(delta, 1.0));
+  return delta;
+}
+
 // A T1 mesh far finer than its sizes (γc = 1: edges ~1/40 of the smallest size). Thinning
 // fits a small share of its faces; the field built from the thinned sources is the one built
 // from a source per face, and the thinned sources are the same for one and two threads.
@@ -249,20 +269,7 @@ TEST(SourceGeneration, ThinningOnAFineInputKeepsTheField) {
 
   ASSERT_NO_FATAL_FAILURE(expect_same_sources(thinned_one, thinned));
 
-  ControlSpaceParameters cp;
-  cp.h_min = o.sizing.h_min;
-  cp.h_max = o.sizing.h_max;
-  OctreeControlSpace from_every(bounding_box(prepared.mesh), cp);
-  OctreeControlSpace from_thinned(bounding_box(prepared.mesh), cp);
-  from_every.build(every.sources, BuildMethod::kIntersection);
-  from_thinned.build(thinned.sources, BuildMethod::kIntersection);
-  std::vector<double> delta;
-  for (auto f : prepared.mesh.faces()) {
-    const Eigen::Vector3d c = face_centroid(prepared.mesh, f);
-    delta.push_back(nonconformity_length_form(from_every.metric_at(c), from_thinned.metric_at(c)));
-  }
-  std::printf("field at the face centres: delta_T median %.4f p95 %.4f max %.3f\n",
-              quantile(delta, 0.5), quantile(delta, 0.95), quantile(delta, 1.0));
+  const std::vector<double> delta = field_difference(prepared, o.sizing, every, thinned);
   EXPECT_LE(quantile(delta, 0.5), 0.01);
   EXPECT_LE(quantile(delta, 0.95), 0.08);
   EXPECT_LE(quantile(delta, 1.0), 0.3);
@@ -338,6 +345,41 @@ TEST(SourceGeneration, TolerantFitsKeepARippleAboveTheTolerance) {
     SCOPED_TRACE(tolerance);
     ASSERT_NO_FATAL_FAILURE(expect_same_sources(r.tolerant, r.paper));
   }
+}
+
+// Under thinning a tolerance-scale fit also stands for the later faces of its first two rings
+// (its quadric passes all four rings within half the tolerance). A thinning share of 1e-6
+// leaves the size rule nothing to stand for, so on the ripple below the tolerance the faces
+// stood for are the wide fits' alone: most of them, and none with the paper's rings. The field
+// built from the fewer sources is the one built from a source per face, and the sources are
+// the same for one and two threads.
+TEST(SourceGeneration, TolerantFitsStandForTheirRingsUnderThinning) {
+  const PreparedMesh prepared = prepare_mesh(rippled_plate(1e-4));
+  const std::size_t faces = prepared.mesh.n_faces();
+  SourceGenerationOptions o = SourceGenerationOptions::for_diagonal(prepared.diagonal);
+  o.sizing.gamma_c = 1.0;
+  o.sizing.chord_tolerance = 1e-3;
+  o.threads = 2;
+  o.thinning = 0.0;
+  const GeneratedSources every = generate_mesh_sources(prepared, o);
+  o.thinning = 1e-6;
+  const GeneratedSources thinned = generate_mesh_sources(prepared, o);
+  o.threads = 1;
+  const GeneratedSources thinned_one = generate_mesh_sources(prepared, o);
+  o.wide_fit_layers = 0;
+  const GeneratedSources paper_rings = generate_mesh_sources(prepared, o);
+  std::printf("ripple 1e-4, %zu faces: %zu fits (%zu wide), %zu stood for; paper's rings %zu\n",
+              faces, thinned.stats.fits, thinned.stats.wide_fits, thinned.stats.thinned,
+              paper_rings.stats.thinned);
+  EXPECT_LT(thinned.stats.fits, faces / 2);
+  EXPECT_EQ(thinned.stats.fits + thinned.stats.thinned, faces);
+  EXPECT_EQ(paper_rings.stats.thinned, 0u);
+  ASSERT_NO_FATAL_FAILURE(expect_same_sources(thinned_one, thinned));
+
+  const std::vector<double> delta = field_difference(prepared, o.sizing, every, thinned);
+  EXPECT_LE(quantile(delta, 0.5), 0.01);
+  EXPECT_LE(quantile(delta, 0.95), 0.08);
+  EXPECT_LE(quantile(delta, 1.0), 0.3);
 }
 
 // The reuse modes with tolerance-scale fits. A wide fit is offered to the same rings as the

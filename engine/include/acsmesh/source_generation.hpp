@@ -43,8 +43,10 @@ struct SourceGenerationOptions {
   // fit whose smaller size is at least 1/thinning times the mean distance of its points from the
   // face centre also stands for the faces of its first two rings whose normals agree with it
   // (reuse_normal_cos) and that have no feature edge (their contour sources need their fit). They
-  // get no fit and no source: theirs would lie within thinning × that size of this one. 0 = a fit
-  // and a source for every face (the paper's "0").
+  // get no fit and no source: theirs would lie within thinning × that size of this one. A face
+  // whose tolerance-scale fit (below) was kept stands for them whatever its size: its quadric
+  // passes all four rings within half the chord tolerance. 0 = a fit and a source for every face
+  // (the paper's "0").
   double thinning = kDefaultSourceThinning;
   // Tolerance-scale fits, with a chord tolerance only (docs/sources.md): a face whose quadric
   // over wide_fit_layers rings passes every point within wide_fit_share × the chord tolerance

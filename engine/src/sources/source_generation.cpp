@@ -81,6 +81,7 @@ class FaceWorker {
 
   // Gathers the face's point set and fits; `tolerance` receives the acceptance bound.
   QuadricFit fit(OpenMesh::FaceHandle f, double& tolerance) {
+    last_fit_wide_ = false;
     gatherer_.gather(f, options_.neighbourhood, nb_);
     tolerance = options_.acceptance * nb_.average_radius;
     QuadricFit q = QuadricFit::fit(nb_.points, nb_.centre, face_normal(f), tolerance);
@@ -97,6 +98,7 @@ class FaceWorker {
     if (wide.ok()) {
       // `tolerance` stays the paper's: contour chains are judged as before.
       ++wide_fits_;
+      last_fit_wide_ = true;
       return wide;
     }
     narrow.restore(nb_, paper_radius_);  // reuse and thinning offer the rings of the fit used
@@ -121,9 +123,12 @@ class FaceWorker {
   }
 
   // Whether the fit just made for a face stands for its neighbours under source thinning: the
-  // points of the paper's rings around it lie within `thinning` of its smaller size.
+  // points of the paper's rings around it lie within `thinning` of its smaller size, or it is a
+  // tolerance-scale fit. Such a quadric passes all four rings within half the chord tolerance,
+  // and a face of its first two rings would fit over nearly the same points.
   bool fit_stands_for_rings(const PrincipalCurvatures& pc) const {
     if (!(options_.thinning > 0)) return false;
+    if (last_fit_wide_) return true;
     const Eigen::Vector3d h = curvature_sizes(pc.k1, pc.k2, options_.sizing);
     return paper_radius_ <= options_.thinning * std::min(h(0), h(1));
   }
@@ -233,6 +238,7 @@ class FaceWorker {
   const SourceGenerationOptions& options_;
   NeighbourhoodGatherer gatherer_;
   std::size_t wide_fits_ = 0;
+  bool last_fit_wide_ = false;  // the last fit() returned a tolerance-scale fit
   double paper_radius_ = 0.0;  // mean point distance over the paper's rings, last fit
   FaceNeighbourhood nb_;
   std::vector<Eigen::Vector3d> raw_, chain_;
