@@ -126,8 +126,9 @@ void queue_region(const RemeshState& s, const Regions& r, std::size_t k,
 }
 
 // An eighth of the live vertices a region, within [kSmallestRegion, cap]: meshes too small for
-// regions of the cap still get eight (bunny, 35 k vertices: collapses 0.133 -> 0.08 s), and
-// regions under kSmallestRegion would leave too many edges beside their borders to the sweep.
+// regions of the cap still get eight (bunny, 35 k vertices: collapses 0.114-0.121 ->
+// 0.086-0.091 s), and regions under kSmallestRegion would leave too many edges beside their
+// borders to the sweep.
 constexpr std::size_t kSmallestRegion = 1024;
 
 std::size_t region_vertices(std::size_t live, std::size_t cap) {
