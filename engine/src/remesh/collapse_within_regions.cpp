@@ -127,8 +127,9 @@ void queue_region(const RemeshState& s, const Regions& r, std::size_t k,
 
 // An eighth of the live vertices a region, within [kSmallestRegion, cap]: meshes too small for
 // regions of the cap still get eight (bunny, 35 k vertices: collapses 0.114-0.121 ->
-// 0.086-0.091 s), and regions under kSmallestRegion would leave too many edges beside their
-// borders to the sweep.
+// 0.086-0.091 s). Smaller regions leave more edges beside their borders to the sweep, and the
+// outputs move more: bunny cut into regions of 1 024 ended over its tolerance (decision 0008),
+// so the floor only applies under 8 k vertices.
 constexpr std::size_t kSmallestRegion = 1024;
 
 std::size_t region_vertices(std::size_t live, std::size_t cap) {
