@@ -149,7 +149,7 @@ void fill_session(const Session& s, const SessionStore& store, v1::Session* out)
   set_timestamp(out->mutable_created(), s.created);
   set_timestamp(out->mutable_expires(), store.expiry_of(s));
   *out->mutable_parameters() = st.parameters;
-  out->set_has_mesh(st.mesh.has_value());
+  out->set_has_mesh(st.mesh != nullptr);
   out->set_has_control_space(st.control_space != nullptr);
   out->set_control_space_stale(st.control_space_stale);
   out->set_has_result(st.result.has_value());
@@ -594,8 +594,9 @@ grpc::Status RemesherService::UploadMesh(grpc::ServerContext* ctx,
       if (checkpoints_) checkpoints_->stage_mesh(s, bytes, *format);
       std::string().swap(bytes);
       check_not_cancelled(ctx, "decoding");
-      PreparedMesh prepared = prepare_mesh(std::move(soup));
-      MeshSummary summary = summarize(prepared);
+      // Built in place (new T(f()) elides the move, which for an OpenMesh mesh is a copy).
+      std::unique_ptr<const PreparedMesh> prepared(new PreparedMesh(prepare_mesh(std::move(soup))));
+      MeshSummary summary = summarize(*prepared);
       SessionState next;
       next.parameters = ls.state().parameters;
       next.mesh = std::move(prepared);

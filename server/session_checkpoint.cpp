@@ -530,8 +530,8 @@ SessionState state_from(const fs::path& dir, const Manifest& m, const Manifest* 
       const std::string bytes = read_part(dir, *m.mesh, mesh_limits.max_bytes);
       // The upload's own bytes prepared again: the same mesh the session had (prepare_mesh is
       // deterministic), so Remesh gives the same result after a restore.
-      st.mesh =
-          prepare_mesh(read_mesh_bytes(bytes, *format, (dir / m.mesh->file).string(), mesh_limits));
+      st.mesh.reset(new PreparedMesh(prepare_mesh(
+          read_mesh_bytes(bytes, *format, (dir / m.mesh->file).string(), mesh_limits))));
       st.summary = summarize(*st.mesh);
     }
   }

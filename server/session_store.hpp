@@ -30,7 +30,9 @@ struct CheckpointRecord;  // what the state directory holds of a session (sessio
 // What a session holds; guarded by Session::mutex.
 struct SessionState {
   v1::SessionParameters parameters;
-  std::optional<PreparedMesh> mesh;
+  // On the heap: OpenMesh meshes cannot be moved (a move copies them), and on bunny_loop2 the
+  // two copies an upload made in passing were 0.5 s of its 1.3 s.
+  std::unique_ptr<const PreparedMesh> mesh;
   MeshSummary summary;
   std::unique_ptr<OctreeControlSpace> control_space;
   bool control_space_stale = false;
