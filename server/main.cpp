@@ -20,6 +20,7 @@
 #include <fmt/format.h>
 
 #include "acsmesh/input_error.hpp"
+#include "acsmesh/malloc_arenas.hpp"
 #include "acsmesh/transparent_huge_pages.hpp"
 #include "call_log.hpp"
 #include "remesher_service.hpp"
@@ -57,7 +58,7 @@ std::shared_ptr<grpc::ServerCredentials> credentials(const ServerConfig& c) {
   return grpc::SslServerCredentials(o);
 }
 
-int serve(const ServerConfig& config) {
+int serve(const ServerConfig& config, bool one_malloc_arena) {
   using namespace acsmesh::server;
   init_logging(config.log_level, config.log_format);
   omerr().disable();  // rejected faces are counted by preprocessing, not printed
@@ -128,10 +129,13 @@ int serve(const ServerConfig& config) {
   log_event(
       "listening",
       fmt::format(
-          "{} (port {}, {}, auth {}, transport memory {} MiB, malloc huge pages {})", config.listen,
-          port, config.tls_cert.empty() ? "plaintext" : (config.client_ca.empty() ? "TLS" : "mTLS"),
+          "{} (port {}, {}, auth {}, transport memory {} MiB, malloc huge pages {}, malloc arenas "
+          "{})",
+          config.listen, port,
+          config.tls_cert.empty() ? "plaintext" : (config.client_ca.empty() ? "TLS" : "mTLS"),
           tokens ? fmt::format("on, {} tokens", tokens->size()) : "off", transport_memory >> 20,
-          acsmesh::malloc_asks_for_huge_pages() ? "on" : "off"));
+          acsmesh::malloc_asks_for_huge_pages() ? "on" : "off",
+          one_malloc_arena ? "one" : "unchanged"));
   if (!config.port_file.empty()) {
     std::ofstream(config.port_file + ".tmp") << port << "\n";
     std::rename((config.port_file + ".tmp").c_str(), config.port_file.c_str());
@@ -148,8 +152,8 @@ int serve(const ServerConfig& config) {
       if (std::size_t n = store.expire_idle(Clock::now()); n > 0) {
         log_event("expired", fmt::format("{} idle sessions", n));
       }
-      // glibc keeps freed pages in its per-thread arenas; after sessions go, give them back so
-      // the container's resident memory follows the sessions it holds (a memory limit counts RSS).
+      // glibc keeps freed pages in its arenas; after sessions go, give them back so the
+      // container's resident memory follows the sessions it holds (a memory limit counts RSS).
       if (store.take_released_bytes() > 0) {
 #ifdef __GLIBC__
         malloc_trim(0);
@@ -191,6 +195,9 @@ int main(int argc, char** argv) {
   // Huge pages for malloc's large blocks (acsmesh/transparent_huge_pages.hpp); returns only
   // when it did not restart the server.
   acsmesh::restart_with_transparent_huge_pages(argv);
+  // Every thread allocates from the main arena, the only one glibc's huge pages reach
+  // (decision 0009); before any thread starts.
+  const bool one_malloc_arena = acsmesh::use_one_malloc_arena();
   ServerConfig c;
   CLI::App app{"acsmesh-server: the acsmesh gRPC remeshing service (docs/service.md)"};
   app.option_defaults()->always_capture_default()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
@@ -269,7 +276,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   c.reflection = !no_reflection;
   try {
-    return serve(c);
+    return serve(c, one_malloc_arena);
   } catch (const acsmesh::InputError& e) {
     std::fprintf(stderr, "acsmesh-server: error: %s\n", e.what());
     return 1;

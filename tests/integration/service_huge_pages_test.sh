@@ -12,7 +12,7 @@ if [[ "$mode" != *"[madvise]"* ]]; then
 fi
 unset GLIBC_TUNABLES ACSMESH_HUGE_PAGES
 # huge_pages_logged LOG: what the server's start-up line says of malloc's huge pages.
-huge_pages_logged() { sed -n 's/.* listening .*malloc huge pages \([a-z]*\)).*/\1/p' "$1"; }
+huge_pages_logged() { sed -n 's/.* listening .*malloc huge pages \([a-z]*\)[,)].*/\1/p' "$1"; }
 # advised PID: how many of the process's mappings malloc advised for huge pages (VmFlags hg).
 advised() { grep -c '^VmFlags:.* hg' "/proc/$1/smaps"; }
 

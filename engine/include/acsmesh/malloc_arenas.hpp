@@ -7,8 +7,10 @@
 
 namespace acsmesh {
 
-// For a process that runs one job at a time (the CLI, the benches): all threads allocate from
-// the main arena. Call first thing in main(), before any thread starts. Does nothing where the
+// All threads allocate from the main arena: the CLI and the benches (one job a process), and
+// the server, where the main arena is also the only one whose heap glibc 2.36's
+// glibc.malloc.hugetlb=1 advises for huge pages (the other arenas' heaps stay in 4 KiB pages;
+// decision 0009). Call first thing in main(), before any thread starts. Does nothing where the
 // user already chose (MALLOC_ARENA_MAX, or arena_max in GLIBC_TUNABLES) and off glibc. Returns
 // whether it set the limit.
 bool use_one_malloc_arena();
