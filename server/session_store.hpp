@@ -31,7 +31,7 @@ struct CheckpointRecord;  // what the state directory holds of a session (sessio
 struct SessionState {
   v1::SessionParameters parameters;
   // On the heap: OpenMesh meshes cannot be moved (a move copies them), and on bunny_loop2 the
-  // two copies an upload made in passing were 0.5 s of its 1.3 s.
+  // two copies an upload made in passing were 0.26 s CPU of its 1.3 s.
   std::unique_ptr<const PreparedMesh> mesh;
   MeshSummary summary;
   std::unique_ptr<OctreeControlSpace> control_space;
