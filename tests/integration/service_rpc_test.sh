@@ -41,6 +41,24 @@ check "build made leaves and sources" test \
 echo "0 0 0" >"$tmp/p.txt"
 "$bin" query "$s" "$tmp/p.txt" --frames "${a[@]}" >"$tmp/q0.txt"
 check "query exit 0, 18 numbers" test "$(wc -w <"$tmp/q0.txt")" -eq 18
+# The point file's other spellings (signs, a hex float, tabs, CRLF, comments, stdin) read as
+# the same point; the printed numbers are the reply's doubles exactly (its JSON form).
+printf '# the origin, spelt three ways\r\n+0.0e0 -0 0x0p+0 # signs and hex\r\n\r\n0\t0\t0\n' \
+  | "$bin" query "$s" - "${a[@]}" >"$tmp/q_spelt.txt"
+"$bin" query "$s" "$tmp/p.txt" "${a[@]}" >"$tmp/q_plain.txt"
+"$bin" query "$s" "$tmp/p.txt" --json "${a[@]}" >"$tmp/q_json.txt"
+check "spellings of the point give its metric, printed exactly" "$py" - "$tmp/q_spelt.txt" \
+  "$tmp/q_plain.txt" "$tmp/q_json.txt" <<'PY'
+import json, sys
+rows = [[float(x) for x in line.split()] for line in open(sys.argv[1])]
+plain = [float(x) for x in open(sys.argv[2]).read().split()]
+reply = [float(x) for x in json.load(open(sys.argv[3]))["tensors"]]
+sys.exit(0 if len(rows) == 2 and rows[0] == rows[1] == plain == reply else 1)
+PY
+printf '0 0 0\n# fine\n0 0 zz\n' >"$tmp/p_bad.txt"
+"$bin" query "$s" "$tmp/p_bad.txt" "${a[@]}" >/dev/null 2>"$tmp/p_bad.err"
+check "a word that is no number: exit 1, naming it and its line" \
+  grep -q "line 3: 'zz' is not a number" "$tmp/p_bad.err"
 h1=$(awk '{print $7}' "$tmp/q0.txt")
 hs=$("$py" -c "print($h1 / 4)")
 echo "0 0 0 $hs 0 0 $hs 0 $hs" >"$tmp/src.txt"

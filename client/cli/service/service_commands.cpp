@@ -5,13 +5,21 @@
 // "acsmesh: error: CODE: message" and exit 1.
 #include <google/protobuf/util/json_util.h>
 
+#include <fmt/format.h>
 #include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <charconv>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <memory>
 #include <sstream>
 #include <string>
+#include <string_view>
+#include <system_error>
 #include <vector>
 
 #include "acsmesh/input_error.hpp"
@@ -82,31 +90,42 @@ void write_bytes(const std::string& path, const std::string& bytes) {
   }
 }
 
-// Numbers of a text file ('-' = stdin), `per` to a line; strtod also reads nan/inf so the
-// server (not this parser) judges them.
+// Numbers of a text file ('-' = stdin), `per` to a line, '#' to the line end a comment. nan and
+// inf are read as numbers so that the server (not this parser) judges them. std::from_chars
+// (no locale, no allocation): istringstream and strtod were a third of a 1 M-point query.
 std::vector<double> read_numbers(const std::string& path, std::size_t per) {
-  std::ifstream file;
-  std::istream* in = &std::cin;
-  if (path != "-") {
-    file.open(path);
-    if (!file) throw InputError(InputError::Kind::kIo, path, "", "cannot open the file");
-    in = &file;
-  }
+  const std::string text =
+      path == "-" ? std::string(std::istreambuf_iterator<char>(std::cin), {}) : read_bytes(path);
+  constexpr std::string_view kBlanks = " \t\r\f\v";
   std::vector<double> out;
-  std::string line;
-  std::size_t line_no = 0;
-  while (std::getline(*in, line)) {
-    ++line_no;
-    std::istringstream words(line);
-    std::string w;
+  std::string_view rest(text);
+  for (std::size_t line_no = 1; !rest.empty(); ++line_no) {
+    const std::size_t eol = std::min(rest.find('\n'), rest.size());
+    std::string_view line = rest.substr(0, eol);
+    rest.remove_prefix(std::min(eol + 1, rest.size()));
     std::size_t count = 0;
-    while (words >> w) {
-      if (w[0] == '#') break;
-      char* end = nullptr;
-      const double v = std::strtod(w.c_str(), &end);
-      if (end == w.c_str() || *end != '\0') {
-        throw InputError(InputError::Kind::kMalformed, path, "line " + std::to_string(line_no),
-                         "'" + w + "' is not a number");
+    for (std::size_t b = line.find_first_not_of(kBlanks); b != std::string_view::npos;
+         b = line.find_first_not_of(kBlanks)) {
+      line.remove_prefix(b);
+      const std::string_view w = line.substr(0, std::min(line.find_first_of(kBlanks), line.size()));
+      line.remove_prefix(w.size());
+      if (w.front() == '#') break;
+      // from_chars rejects a leading '+' ("+-1" stays for strtod to reject).
+      const bool plus = w.size() > 1 && w[0] == '+' && w[1] != '-' && w[1] != '+';
+      const char* first = w.data() + (plus ? 1 : 0);
+      const char* last = w.data() + w.size();
+      double v = 0.0;
+      const auto [end, ec] = std::from_chars(first, last, v);
+      if (ec != std::errc() || end != last) {
+        // What from_chars does not take (hex floats; magnitudes past a double, ±inf or 0 for
+        // strtod), strtod reads as it did before.
+        const std::string word(w);
+        char* stop = nullptr;
+        v = std::strtod(word.c_str(), &stop);
+        if (stop == word.c_str() || *stop != '\0') {
+          throw InputError(InputError::Kind::kMalformed, path, "line " + std::to_string(line_no),
+                           "'" + word.substr(0, 40) + "' is not a number");
+        }
       }
       out.push_back(v);
       ++count;
@@ -354,18 +373,38 @@ void register_service_commands(CLI::App& app, int& exit_code) {
       const std::vector<double> p = read_numbers(a->file, 3);
       const v1::QueryMetricResponse r = conn->connect().query_metric(a->id, p, a->frames, a->batch);
       if (a->json) return print(r);
-      std::FILE* out = a->output.empty() ? stdout : std::fopen(a->output.c_str(), "w");
-      if (out == nullptr) throw InputError(InputError::Kind::kIo, a->output, "", "cannot write");
+      const std::string target = a->output.empty() ? "stdout" : a->output;
+      std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(
+          a->output.empty() ? nullptr : std::fopen(a->output.c_str(), "w"), &std::fclose);
+      if (!a->output.empty() && !file) {
+        throw InputError(InputError::Kind::kIo, target, "", "cannot write");
+      }
+      std::FILE* out = file ? file.get() : stdout;
+      // fmt's shortest round-trip digits into a buffer written in pieces: printf's %.17g was
+      // most of a 1 M-point query's time on the client.
+      fmt::memory_buffer text;
+      auto line = std::back_inserter(text);
+      auto flush = [&] {
+        if (std::fwrite(text.data(), 1, text.size(), out) != text.size()) {
+          throw InputError(InputError::Kind::kIo, target, "", "cannot write");
+        }
+        text.clear();
+      };
       const int n = r.tensors_size() / 6;
       for (int i = 0; i < n; ++i) {
-        for (int k = 0; k < 6; ++k) std::fprintf(out, k ? " %.17g" : "%.17g", r.tensors(6 * i + k));
+        fmt::format_to(line, "{}", r.tensors(6 * i));
+        for (int k = 1; k < 6; ++k) fmt::format_to(line, " {}", r.tensors(6 * i + k));
         if (a->frames) {
-          for (int k = 0; k < 3; ++k) std::fprintf(out, " %.17g", r.sizes(3 * i + k));
-          for (int k = 0; k < 9; ++k) std::fprintf(out, " %.17g", r.directions(9 * i + k));
+          for (int k = 0; k < 3; ++k) fmt::format_to(line, " {}", r.sizes(3 * i + k));
+          for (int k = 0; k < 9; ++k) fmt::format_to(line, " {}", r.directions(9 * i + k));
         }
-        std::fputc('\n', out);
+        text.push_back('\n');
+        if (text.size() >= (1u << 20)) flush();
       }
-      if (out != stdout) std::fclose(out);
+      flush();
+      if (std::fflush(out) != 0 || (file && std::fclose(file.release()) != 0)) {
+        throw InputError(InputError::Kind::kIo, target, "", "cannot write");
+      }
     }));
   }
 
