@@ -55,6 +55,16 @@ assert drc[:5] == b"DRACO"
 c.build_control_space(s.id)
 q = c.query(s.id, [0, 0, 0, 0.1, 0.1, 0.1], frames=True)
 assert len(q.tensors) == 12 and len(q.sizes) == 6 and len(q.directions) == 18
+# More points than the server takes in one call (--max-query-points 131072) go in batches,
+# joined in order; a ragged list still reaches the server, which names the problem.
+pts = [0.001 * (i % 97) for i in range(3 * 140000)]
+big = c.query(s.id, pts)
+assert len(big.tensors) == 6 * 140000, len(big.tensors)
+few = c.query(s.id, pts[:3 * 70], frames=True, batch=16)
+one = c.query(s.id, pts[:3 * 70], frames=True, batch=1000)
+assert list(few.tensors) == list(one.tensors) == list(big.tensors[:6 * 70])
+assert list(few.sizes) == list(one.sizes) and list(few.directions) == list(one.directions)
+assert code(lambda: c.query(s.id, pts[:4])) == grpc.StatusCode.INVALID_ARGUMENT
 events = list(c.remesh(s.id, result_format=pb.MESH_FORMAT_OBJ))
 assert events[0].HasField("progress") and events[-1].HasField("report"), events[-1]
 obj = b"".join(e.mesh_chunk.data for e in events if e.HasField("mesh_chunk"))

@@ -105,10 +105,27 @@ class Client:
         return self._again_if_not_found(session_id, lambda: self.stub.AddMetricSources(
             req, metadata=self._md(session_id), timeout=self.deadline))
 
-    def query(self, session_id, points, frames=False):
-        req = pb.QueryMetricRequest(session_id=session_id, points=points, include_frames=frames)
-        return self._idempotent(session_id, lambda: self.stub.QueryMetric(
-            req, metadata=self._md(session_id), timeout=self.deadline))
+    def query(self, session_id, points, frames=False, batch=65536):
+        """points: flat x,y,z list (or array). Sent `batch` points a call, since the server
+        takes at most --max-query-points in one; the replies are joined in order into one
+        QueryMetricResponse. An empty or ragged list still goes out once, for the server's error."""
+        n, ragged = len(points) // 3, len(points) % 3 != 0
+        step = max(1, int(batch))
+        out = pb.QueryMetricResponse()
+        begin = 0
+        while True:
+            end = n if ragged else min(n, begin + step)
+            req = pb.QueryMetricRequest(session_id=session_id, include_frames=frames,
+                                        points=points[3 * begin:len(points) if ragged else 3 * end])
+            r = self._idempotent(session_id, lambda: self.stub.QueryMetric(
+                req, metadata=self._md(session_id), timeout=self.deadline))
+            out.tensors.extend(r.tensors)
+            out.sizes.extend(r.sizes)
+            out.directions.extend(r.directions)
+            out.control_space_version = r.control_space_version
+            begin = end
+            if begin >= n:
+                return out
 
     def remesh(self, session_id, **options):
         """Yields RemeshEvents (progress, mesh chunks, quality report)."""
