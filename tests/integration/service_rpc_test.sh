@@ -57,7 +57,8 @@ sys.exit(0 if len(rows) == 2 and rows[0] == rows[1] == plain == reply else 1)
 PY
 printf '0 0 0\n# fine\n0 0 zz\n' >"$tmp/p_bad.txt"
 "$bin" query "$s" "$tmp/p_bad.txt" "${a[@]}" >/dev/null 2>"$tmp/p_bad.err"
-check "a word that is no number: exit 1, naming it and its line" \
+check "a word that is no number: exit 1" test $? -eq 1
+check "a word that is no number: the error names it and its line" \
   grep -q "line 3: 'zz' is not a number" "$tmp/p_bad.err"
 h1=$(awk '{print $7}' "$tmp/q0.txt")
 hs=$("$py" -c "print($h1 / 4)")
